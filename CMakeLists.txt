@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(switchyard VERSION 0.1.0 DESCRIPTION "Mode switching synthesis for reachability specifications" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWITCHYARD_WERROR "Treat warnings as errors" OFF)
+option(SWITCHYARD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWITCHYARD_BUILD_TESTS "Build the doctest suites" ON)
+option(SWITCHYARD_BUILD_BENCH "Build the benchmark program" ON)
+option(SWITCHYARD_BUILD_APPS "Build the switchyard command line and the helicopter example" ON)
+option(SWITCHYARD_BUILD_RENDER "Build the render module (Cairo, OSMesa, Graphviz)" ON)
+
+include(GNUInstallDirs)
+include(cmake/SwitchyardWarnings.cmake)
+
+# --- dependencies (all from Debian 12) -------------------------------------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+find_package(TBB REQUIRED)
+if(SWITCHYARD_BUILD_APPS OR SWITCHYARD_BUILD_TESTS)
+  find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(CLI11 REQUIRED)
+endif()
+if(SWITCHYARD_BUILD_RENDER)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc libcgraph)
+endif()
+
+# --- modules: sets <- reach <- graph, sets <- render, apps use all ---------------------------
+add_subdirectory(sets)
+add_subdirectory(reach)
+add_subdirectory(graph)
+if(SWITCHYARD_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
+if(SWITCHYARD_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(SWITCHYARD_BUILD_TESTS)
+  enable_testing()
+  find_package(doctest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# --- install and export: find_package(switchyard CONFIG REQUIRED) ---------------------------
+include(CMakePackageConfigHelpers)
+install(EXPORT switchyardTargets NAMESPACE switchyard:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/switchyard)
+configure_package_config_file(cmake/switchyardConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/switchyardConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/switchyard)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/switchyardConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/switchyardConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/switchyardConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/switchyard)

@@ -1,0 +1,50 @@
+# switchyard_module(NAME SOURCES... [DEPS ...]) is in cmake/SwitchyardModule.cmake; this file only
+# sets the warning and sanitizer flags that every target of the project shares.
+add_library(switchyard_flags INTERFACE)
+target_compile_options(switchyard_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+if(SWITCHYARD_WERROR)
+  target_compile_options(switchyard_flags INTERFACE -Werror)
+endif()
+if(SWITCHYARD_SANITIZE)
+  target_compile_options(switchyard_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(switchyard_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# switchyard_module(name SOURCES a.cpp b.cpp PUBLIC_DEPS x y PRIVATE_DEPS z)
+# Creates the library target switchyard_<name>, alias switchyard::<name>, with public headers
+# under <name>/include, installed and exported as switchyard::<name>.
+function(switchyard_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(switchyard_${name} ${M_SOURCES})
+  add_library(switchyard::${name} ALIAS switchyard_${name})
+  set_target_properties(switchyard_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME switchyard_${name}
+    POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(switchyard_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(switchyard_${name} PUBLIC cxx_std_20)
+  target_link_libraries(switchyard_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE $<BUILD_INTERFACE:switchyard_flags> ${M_PRIVATE_DEPS})
+  install(TARGETS switchyard_${name} EXPORT switchyardTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # Every public header compiles on its own: one generated translation unit per header.
+  file(GLOB_RECURSE hdrs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
+  set(selfcheck_srcs)
+  foreach(h IN LISTS hdrs)
+    string(MAKE_C_IDENTIFIER ${h} id)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${h}>\n#include <${h}>\n")
+    list(APPEND selfcheck_srcs ${src})
+  endforeach()
+  if(selfcheck_srcs)
+    add_library(switchyard_${name}_header_check OBJECT EXCLUDE_FROM_ALL ${selfcheck_srcs})
+    target_link_libraries(switchyard_${name}_header_check PRIVATE switchyard_${name} switchyard_flags)
+    if(TARGET switchyard_header_checks)
+      add_dependencies(switchyard_header_checks switchyard_${name}_header_check)
+    endif()
+  endif()
+endfunction()
+add_custom_target(switchyard_header_checks)

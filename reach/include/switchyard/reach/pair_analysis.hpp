@@ -1,0 +1,80 @@
+#pragma once
+// The consistency test S_i(r_i) ⊆ Pre_i(S_j(r_j), r_i) (Definition 3, eq. 3.3) and the set
+// R^ij of consistent reference pairs (eq. 3.5), as the graph module consumes them.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/setpoint_mode.hpp>
+#include <switchyard/sets.hpp>
+
+namespace switchyard::reach {
+
+enum class Consistency {
+  Consistent,     ///< proven: every state of S_i(r_i) enters S_j(r_j) by t*, staying in X_i
+  NotConsistent,  ///< proven: a structural reason or a witness trajectory
+  Unknown,        ///< the over-approximation could not decide
+};
+
+/// The consistency verdict for one reference pair (r_i, r_j).
+struct ConsistencyResult {
+  Consistency verdict = Consistency::Unknown;
+  /// When Consistent: every trajectory from S_i(r_i) is inside S_j(r_j) at t* = entry_upper
+  /// (so each has entered by then), and no trajectory can have entered before entry_lower.
+  double entry_lower = 0.0;
+  double entry_upper = 0.0;
+  std::string reason;                     ///< why, in words, for every verdict
+  std::optional<Eigen::VectorXd> witness;  ///< NotConsistent: an initial state that fails
+};
+
+struct ConsistencyOptions {
+  /// Only the tube up to this time is used; Unknown if undecided by then.
+  double horizon = std::numeric_limits<double>::infinity();
+};
+
+/// Decide (3.3) for one pair. Preconditions: tube was computed by mode_tube(from, ...),
+/// r_from ∈ from.references, r_to ∈ to.references, both modes over the same state space.
+ConsistencyResult consistent_switch(const SetpointMode& from, const SetpointMode& to,
+                                    const Eigen::VectorXd& r_from, const Eigen::VectorXd& r_to,
+                                    const ModeTube& tube, const ConsistencyOptions& options = {});
+
+/// Whether R^ij is a product R_i^ij × R_j^ij (Algorithm 1 needs one).
+enum class ProductShape {
+  Product,     ///< R^ij ⊇ from_refs × to_refs, and (up to the approximation) equal to it
+  NotProduct,  ///< proven: (a,b), (c,d) ∈ R^ij with (a,d) provably inconsistent
+  Unknown,     ///< neither could be shown
+  Empty,       ///< no consistent pair was found (see verdict for proven vs. unknown)
+};
+
+/// R^ij over R_i × R_j for one ordered pair of modes.
+struct PairAnalysis {
+  Consistency verdict = Consistency::Unknown;  ///< Consistent: some pair proven consistent
+  ProductShape shape = ProductShape::Unknown;
+  /// When shape == Product: every (r_i, r_j) ∈ from_refs × to_refs is proven consistent.
+  std::optional<Box> from_refs;
+  std::optional<Box> to_refs;
+  /// When shape != Product and the option was asked for: a product box inside R^ij (sound:
+  /// never contains an inconsistent pair), as large as the method finds.
+  std::optional<std::pair<Box, Box>> largest_product;
+  /// Over the product box (or the largest product): [earliest entry of any state, latest t*].
+  double entry_lower = 0.0;
+  double entry_upper = 0.0;
+  std::string reason;  ///< for rejected pairs: the proof or why undecided; for products: how
+  std::optional<Eigen::VectorXd> witness;  ///< a failing initial state where one is known
+};
+
+struct PairOptions {
+  bool largest_product_when_not_product = false;  ///< beyond the paper: offer a product inside
+  double horizon = std::numeric_limits<double>::infinity();
+};
+
+/// R^ij for the ordered pair (from, to). Uses the affine-in-reference structure: the tube of
+/// `from` is computed once (mode_tube) and reused for every target and every reference.
+PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, const ModeTube& from_tube,
+                          const PairOptions& options = {});
+
+}  // namespace switchyard::reach

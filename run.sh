@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# switchyard's two commands, for a fresh Debian 12 machine (as root):
+#   ./run.sh paper   install what is missing, build, reproduce the paper into figures/
+#   ./run.sh test    install what is missing, build, run every test (ctest)
+# and, for developers:
+#   ./run.sh build   install and build only
+#   ./run.sh long    the long randomized property runs (ctest label `long`)
+#   ./run.sh bench   the benchmark program (Google Benchmark), figures printed
+# Environment: BUILD_DIR (default build), SWITCHYARD_SANITIZE=ON for an ASan/UBSan build,
+# JOBS (default: all cores).
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libcairo2-dev
+  libosmesa6-dev libfmt-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev fonts-dejavu-core)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "run.sh: installing missing Debian packages: ${missing[*]}"
+    local sudo=""
+    if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+
+build() {
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} -DSWITCHYARD_WERROR=ON \
+    -DSWITCHYARD_SANITIZE=${SWITCHYARD_SANITIZE:-OFF} >/dev/null
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+cmd=${1:-}
+case "$cmd" in
+  paper)
+    install_missing; build
+    "$BUILD_DIR/apps/switchyard/switchyard" paper --out figures "${@:2}"
+    ;;
+  test)
+    install_missing; build
+    cmake --build "$BUILD_DIR" -j "$JOBS" --target switchyard_header_checks
+    ctest --test-dir "$BUILD_DIR" -LE long --output-on-failure -j "$JOBS"
+    ;;
+  long)
+    install_missing; build
+    ctest --test-dir "$BUILD_DIR" -L long --output-on-failure -j "$JOBS"
+    ;;
+  bench)
+    install_missing; build
+    "$BUILD_DIR/apps/bench/switchyard_bench" "${@:2}"
+    ;;
+  build)
+    install_missing; build
+    ;;
+  *)
+    echo "usage: ./run.sh paper|test|long|bench|build" >&2
+    exit 2
+    ;;
+esac

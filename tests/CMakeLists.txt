@@ -1,0 +1,34 @@
+# One doctest executable per module. Test cases in the doctest suite "long" (randomized
+# property runs with >= 10^4 instances) run under the ctest label `long`; the default
+# `ctest -LE long` stays fast.
+add_library(switchyard_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(switchyard_doctest_main PUBLIC doctest::doctest)
+
+function(switchyard_test_suite name)
+  cmake_parse_arguments(T "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name}_tests ${srcs})
+  target_link_libraries(${name}_tests PRIVATE switchyard_doctest_main doctest::doctest switchyard_flags ${T_DEPS})
+  target_compile_definitions(${name}_tests PRIVATE SWITCHYARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWITCHYARD_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name}_tests --test-suite-exclude=long --force-colors=0)
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+  add_test(NAME ${name}_long COMMAND ${name}_tests --test-suite=long --force-colors=0)
+  set_tests_properties(${name}_long PROPERTIES LABELS long)
+endfunction()
+
+switchyard_test_suite(sets DEPS switchyard::sets fmt::fmt)
+switchyard_test_suite(reach DEPS switchyard::reach fmt::fmt)
+switchyard_test_suite(graph DEPS switchyard::graph fmt::fmt)
+if(SWITCHYARD_BUILD_RENDER)
+  switchyard_test_suite(render DEPS switchyard::render fmt::fmt PkgConfig::CAIRO)
+endif()
+if(SWITCHYARD_BUILD_APPS)
+  # End-to-end tests of the apps live in tests/apps/CMakeLists.txt (they run the binaries).
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
+    add_subdirectory(apps)
+  endif()
+endif()
