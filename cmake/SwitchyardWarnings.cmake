@@ -17,15 +17,24 @@ endif()
 # under <name>/include, installed and exported as switchyard::<name>.
 function(switchyard_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(switchyard_${name} ${M_SOURCES})
+  if(M_SOURCES)
+    add_library(switchyard_${name} ${M_SOURCES})
+    set(scope PUBLIC)
+    set_target_properties(switchyard_${name} PROPERTIES OUTPUT_NAME switchyard_${name}
+      POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(switchyard_${name} PRIVATE $<BUILD_INTERFACE:switchyard_flags> ${M_PRIVATE_DEPS})
+  else()
+    # A module with headers only (or not yet any sources) is an interface library.
+    add_library(switchyard_${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
   add_library(switchyard::${name} ALIAS switchyard_${name})
-  set_target_properties(switchyard_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME switchyard_${name}
-    POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(switchyard_${name} PUBLIC
+  set_target_properties(switchyard_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(switchyard_${name} ${scope}
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_compile_features(switchyard_${name} PUBLIC cxx_std_20)
-  target_link_libraries(switchyard_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE $<BUILD_INTERFACE:switchyard_flags> ${M_PRIVATE_DEPS})
+  target_compile_features(switchyard_${name} ${scope} cxx_std_20)
+  target_link_libraries(switchyard_${name} ${scope} ${M_PUBLIC_DEPS})
   install(TARGETS switchyard_${name} EXPORT switchyardTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,4 +4,9 @@ switchyard_module(sets SOURCES ${SETS_SOURCES}
   PRIVATE_DEPS PkgConfig::CLP fmt::fmt)
 # Boost.Interval's rounded arithmetic is only sound when the compiler may not assume the
 # default rounding mode: every translation unit that includes the sets headers needs this.
-target_compile_options(switchyard_sets PUBLIC -frounding-math)
+get_target_property(sets_type switchyard_sets TYPE)
+if(sets_type STREQUAL "INTERFACE_LIBRARY")
+  target_compile_options(switchyard_sets INTERFACE -frounding-math)
+else()
+  target_compile_options(switchyard_sets PUBLIC -frounding-math)
+endif()
