@@ -1,0 +1,27 @@
+#pragma once
+// Support functions h_S(d) = max_{x in S} d . x.
+
+#include <switchyard/sets/ball.hpp>
+#include <switchyard/sets/box.hpp>
+#include <switchyard/sets/zonotope.hpp>
+
+#include <Eigen/Core>
+
+namespace switchyard {
+
+/// h_Z(d) = d . c + sum_j |d . g_j|, in double (rounded to nearest). Precondition: d.size() ==
+/// z.dim() (checked). No allocation.
+double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// An upper bound of h_Z(d) in exact arithmetic (computed with upward rounding).
+double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// A lower bound of h_Z(d) in exact arithmetic.
+double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// A point of Z where d . x = h_Z(d): c + sum_j sign(d . g_j) g_j (ties take +1).
+Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+
+/// h_B(d) = sum_i (d_i > 0 ? d_i u_i : d_i l_i); +inf when unbounded in direction d.
+double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// h_B(d) = d . c + r ||d||_2.
+double support(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& d);
+
+}  // namespace switchyard

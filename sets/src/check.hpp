@@ -1,0 +1,29 @@
+#pragma once
+// Input validation shared by the sets sources (private header).
+
+#include <Eigen/Core>
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <string_view>
+
+namespace switchyard::detail {
+
+[[noreturn]] inline void fail(const std::string& message) { throw std::invalid_argument(message); }
+
+template <class Derived>
+void require_finite(const Eigen::DenseBase<Derived>& m, std::string_view what) {
+  if (!m.allFinite()) fail(fmt::format("{}: expected finite entries (no NaN or infinity)", what));
+}
+
+inline void require_same_dim(Eigen::Index expected, Eigen::Index got, std::string_view what) {
+  if (expected != got)
+    fail(fmt::format("{}: dimension mismatch, expected {} but got {}", what, expected, got));
+}
+
+inline void require_positive_dim(Eigen::Index n, std::string_view what) {
+  if (n < 1) fail(fmt::format("{}: expected dimension >= 1, got {}", what, n));
+}
+
+}  // namespace switchyard::detail

@@ -1,0 +1,343 @@
+// Minkowski sums, linear and affine maps, translations, Cartesian products, projections,
+// interval hulls, support functions and simple conversions.
+
+#include <switchyard/sets/cartesian_product.hpp>
+#include <switchyard/sets/conversions.hpp>
+#include <switchyard/sets/interval.hpp>
+#include <switchyard/sets/interval_hull.hpp>
+#include <switchyard/sets/linear_map.hpp>
+#include <switchyard/sets/minkowski_sum.hpp>
+#include <switchyard/sets/project.hpp>
+#include <switchyard/sets/support.hpp>
+
+#include "check.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace switchyard {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Boundary either_open(Boundary a, Boundary b) {
+  return (a == Boundary::Open || b == Boundary::Open) ? Boundary::Open : Boundary::Closed;
+}
+
+void check_coords(const std::vector<Eigen::Index>& coords, Eigen::Index n, const char* what) {
+  if (coords.empty()) detail::fail(fmt::format("{}: expected a non-empty list of coordinates", what));
+  for (Eigen::Index c : coords)
+    if (c < 0 || c >= n) detail::fail(fmt::format("{}: coordinate {} not in [0, {})", what, c, n));
+}
+}  // namespace
+
+// --- Minkowski sums ---------------------------------------------------------------------------
+
+Zonotope minkowski_sum(const Zonotope& a, const Zonotope& b) {
+  detail::require_same_dim(a.dim(), b.dim(), "minkowski_sum(Zonotope, Zonotope)");
+  Eigen::MatrixXd g(a.dim(), a.num_generators() + b.num_generators());
+  g.leftCols(a.num_generators()) = a.generators();
+  g.rightCols(b.num_generators()) = b.generators();
+  return Zonotope(a.center() + b.center(), std::move(g));
+}
+
+Zonotope minkowski_sum(const Zonotope& a, const Box& b) { return minkowski_sum(a, to_zonotope(b)); }
+
+Box minkowski_sum(const Box& a, const Box& b) {
+  detail::require_same_dim(a.dim(), b.dim(), "minkowski_sum(Box, Box)");
+  Eigen::VectorXd lo(a.dim()), hi(a.dim());
+  {
+    RoundUpward up;
+    hi = a.upper() + b.upper();
+    lo = -((-a.lower()) - b.lower());
+  }
+  return Box(std::move(lo), std::move(hi), either_open(a.boundary(), b.boundary()));
+}
+
+// --- linear and affine maps -------------------------------------------------------------------
+
+Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& z) {
+  detail::require_same_dim(z.dim(), M.cols(), "linear_map(M, Zonotope): columns of M vs dim");
+  detail::require_finite(M, "linear_map: M");
+  // Column by column, M g_j = sum_k M(:, k) g_kj: contiguous, vectorized axpys. For the small
+  // sizes of reachability loops this beats Eigen's blocked GEMM, which has a setup cost.
+  const Eigen::Index k = M.rows(), n = M.cols(), m = z.num_generators();
+  Eigen::MatrixXd g(k, m);
+  Eigen::VectorXd c(k);
+  if (k * n * m > 64 * 64 * 64) {
+    g.noalias() = M * z.generators();
+    c.noalias() = M * z.center();
+  } else {
+    const auto apply = [&](const double* x, double* out) {
+      Eigen::Map<Eigen::VectorXd> o(out, k);
+      o = M.col(0) * x[0];
+      for (Eigen::Index q = 1; q < n; ++q) o += M.col(q) * x[q];
+    };
+    for (Eigen::Index j = 0; j < m; ++j) apply(z.generators().col(j).data(), g.col(j).data());
+    apply(z.center().data(), c.data());
+  }
+  return Zonotope(std::move(c), std::move(g));
+}
+
+Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Box& b) { return linear_map(M, to_zonotope(b)); }
+
+Zonotope affine_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& z,
+                    const Eigen::Ref<const Eigen::VectorXd>& t) {
+  detail::require_same_dim(M.rows(), t.size(), "affine_map(M, Zonotope, t): size of t vs rows of M");
+  detail::require_finite(t, "affine_map: t");
+  Zonotope r = linear_map(M, z);
+  return Zonotope(r.center() + t, r.generators());
+}
+
+Zonotope translate(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& t) {
+  detail::require_same_dim(z.dim(), t.size(), "translate(Zonotope, t)");
+  return Zonotope(z.center() + t, z.generators());
+}
+
+Box translate(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& t) {
+  detail::require_same_dim(b.dim(), t.size(), "translate(Box, t)");
+  detail::require_finite(t, "translate(Box, t): t");
+  Eigen::VectorXd lo(b.dim()), hi(b.dim());
+  {
+    RoundUpward up;
+    hi = b.upper() + t;
+    lo = -((-b.lower()) - t);
+  }
+  return Box(std::move(lo), std::move(hi), b.boundary());
+}
+
+Ball translate(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& t) {
+  detail::require_same_dim(b.dim(), t.size(), "translate(Ball, t)");
+  return Ball(b.center() + t, b.radius(), b.boundary());
+}
+
+HPolytope translate(const HPolytope& p, const Eigen::Ref<const Eigen::VectorXd>& t) {
+  detail::require_same_dim(p.dim(), t.size(), "translate(HPolytope, t)");
+  detail::require_finite(t, "translate(HPolytope, t): t");
+  // {x : A (x - t) <= b} = {x : A x <= b + A t}; b + A t rounded up contains the exact set.
+  Eigen::VectorXd b(p.b().size());
+  {
+    RoundUpward up;
+    for (Eigen::Index k = 0; k < b.size(); ++k) b(k) = p.b()(k) + p.A().row(k).dot(t);
+  }
+  return HPolytope(p.A(), std::move(b), p.boundary());
+}
+
+// --- Cartesian products -----------------------------------------------------------------------
+
+Zonotope cartesian_product(const Zonotope& a, const Zonotope& b) {
+  const Eigen::Index n = a.dim() + b.dim();
+  Eigen::VectorXd c(n);
+  c << a.center(), b.center();
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, a.num_generators() + b.num_generators());
+  g.topLeftCorner(a.dim(), a.num_generators()) = a.generators();
+  g.bottomRightCorner(b.dim(), b.num_generators()) = b.generators();
+  return Zonotope(std::move(c), std::move(g));
+}
+
+Box cartesian_product(const Box& a, const Box& b) {
+  if (a.boundary() != b.boundary())
+    detail::fail("cartesian_product(Box, Box): expected equal boundaries (both Open or both Closed)");
+  Eigen::VectorXd lo(a.dim() + b.dim()), hi(a.dim() + b.dim());
+  lo << a.lower(), b.lower();
+  hi << a.upper(), b.upper();
+  return Box(std::move(lo), std::move(hi), a.boundary());
+}
+
+HPolytope cartesian_product(const HPolytope& a, const HPolytope& b) {
+  if (a.boundary() != b.boundary())
+    detail::fail("cartesian_product(HPolytope, HPolytope): expected equal boundaries");
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(a.num_constraints() + b.num_constraints(), a.dim() + b.dim());
+  A.topLeftCorner(a.num_constraints(), a.dim()) = a.A();
+  A.bottomRightCorner(b.num_constraints(), b.dim()) = b.A();
+  Eigen::VectorXd rhs(a.num_constraints() + b.num_constraints());
+  rhs << a.b(), b.b();
+  return HPolytope(std::move(A), std::move(rhs), a.boundary());
+}
+
+// --- projections ------------------------------------------------------------------------------
+
+Zonotope project(const Zonotope& z, const std::vector<Eigen::Index>& coords) {
+  check_coords(coords, z.dim(), "project(Zonotope)");
+  return Zonotope(z.center()(coords), z.generators()(coords, Eigen::all));
+}
+
+Box project(const Box& b, const std::vector<Eigen::Index>& coords) {
+  check_coords(coords, b.dim(), "project(Box)");
+  return Box(b.lower()(coords), b.upper()(coords), b.boundary());
+}
+
+Ball project(const Ball& b, const std::vector<Eigen::Index>& coords) {
+  check_coords(coords, b.dim(), "project(Ball)");
+  std::vector<bool> seen(static_cast<std::size_t>(b.dim()), false);
+  for (Eigen::Index c : coords) {
+    if (seen[static_cast<std::size_t>(c)]) detail::fail("project(Ball): expected distinct coordinates");
+    seen[static_cast<std::size_t>(c)] = true;
+  }
+  return Ball(b.center()(coords), b.radius(), b.boundary());
+}
+
+// --- interval hulls ---------------------------------------------------------------------------
+
+Box interval_hull(const Zonotope& z) {
+  const Eigen::Index n = z.dim();
+  Eigen::VectorXd lo(n), hi(n);
+  {
+    RoundUpward up;
+    // Under upward rounding the accumulated sum bounds sum_j |g_ij| from above.
+    hi.setZero();
+    for (Eigen::Index j = 0; j < z.num_generators(); ++j) hi += z.generators().col(j).cwiseAbs();
+    lo = hi - z.center();  // upper bound of s - c, so -lo is a lower bound of c - s
+    lo = -lo;
+    hi += z.center();
+  }
+  return Box(std::move(lo), std::move(hi));
+}
+
+Box interval_hull(const Ball& b) {
+  Eigen::VectorXd lo(b.dim()), hi(b.dim());
+  {
+    RoundUpward up;
+    hi = b.center().array() + b.radius();
+    lo = -((-b.center().array()) + b.radius());
+  }
+  return Box(std::move(lo), std::move(hi), b.boundary());
+}
+
+// --- support functions ------------------------------------------------------------------------
+
+double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support(Zonotope, d)");
+  // y = G^T d by Eigen's vectorized GEMV into a stack buffer (no allocation up to 256
+  // generators), then sum |y_j|.
+  const Eigen::Index m = z.num_generators();
+  constexpr Eigen::Index kStack = 256;
+  double stack[kStack];
+  Eigen::VectorXd heap;
+  double* y = stack;
+  if (m > kStack) {
+    heap.resize(m);
+    y = heap.data();
+  }
+  Eigen::Map<Eigen::VectorXd> ym(y, m);
+  ym.noalias() = z.generators().transpose() * d;
+  return z.center().dot(d) + ym.cwiseAbs().sum();
+}
+
+namespace {
+// Upper bounds of d . x and of -(d . x) for x = column j, under upward rounding.
+struct DotBounds {
+  double up;      // >= d . x
+  double neg_up;  // >= -(d . x)
+};
+inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
+  double u = 0, v = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    u += d[i] * x[i];
+    v += (-d[i]) * x[i];
+  }
+  return {u, v};
+}
+}  // namespace
+
+double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
+  const Eigen::Index n = z.dim();
+  RoundUpward up;
+  double s = dot_bounds(d.data(), z.center().data(), n).up;
+  for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
+    const DotBounds b = dot_bounds(d.data(), z.generators().col(j).data(), n);
+    s += std::max(b.up, b.neg_up);  // |d . g| <= max(up, neg_up)
+  }
+  opaque(s);  // computed before the guard restores the caller's rounding mode
+  return s;
+}
+
+double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support_lower(Zonotope, d)");
+  const Eigen::Index n = z.dim();
+  RoundUpward up;
+  // Accumulate an upper bound of -h(d) and negate at the end.
+  double neg = dot_bounds(d.data(), z.center().data(), n).neg_up;
+  for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
+    const DotBounds b = dot_bounds(d.data(), z.generators().col(j).data(), n);
+    // |d . g| >= max(-neg_up, -up, 0); add the negation of that lower bound.
+    neg += std::min(std::min(b.neg_up, b.up), 0.0);
+  }
+  opaque(neg);
+  return -neg;
+}
+
+Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support_point(Zonotope, d)");
+  Eigen::VectorXd x = z.center();
+  for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
+    if (z.generators().col(j).dot(d) >= 0)
+      x += z.generators().col(j);
+    else
+      x -= z.generators().col(j);
+  }
+  return x;
+}
+
+double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(b.dim(), d.size(), "support(Box, d)");
+  double s = 0;
+  for (Eigen::Index i = 0; i < b.dim(); ++i) {
+    if (d(i) > 0)
+      s += d(i) * b.upper()(i);
+    else if (d(i) < 0)
+      s += d(i) * b.lower()(i);
+  }
+  return s;
+}
+
+double support(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(b.dim(), d.size(), "support(Ball, d)");
+  return b.center().dot(d) + b.radius() * d.norm();
+}
+
+// --- conversions ------------------------------------------------------------------------------
+
+Zonotope to_zonotope(const Box& b) {
+  if (!b.is_bounded()) detail::fail("to_zonotope(Box): expected a bounded box");
+  const Eigen::Index n = b.dim();
+  Eigen::VectorXd c(n), r(n);
+  Eigen::Index m = 0;
+  {
+    // Center in nearest rounding, then the half-widths rounded up so that [c - r, c + r]
+    // contains [l, u]: r_i >= max(u_i - c_i, c_i - l_i).
+    c = 0.5 * b.lower() + 0.5 * b.upper();
+    RoundUpward up;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      r(i) = std::max(b.upper()(i) - c(i), c(i) - b.lower()(i));
+      if (r(i) != 0) ++m;
+    }
+  }
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, m);
+  for (Eigen::Index i = 0, j = 0; i < n; ++i)
+    if (r(i) != 0) g(i, j++) = r(i);
+  return Zonotope(std::move(c), std::move(g));
+}
+
+HPolytope halfspaces(const Box& b) {
+  const Eigen::Index n = b.dim();
+  Eigen::Index m = 0;
+  for (Eigen::Index i = 0; i < n; ++i) m += (b.upper()(i) < kInf) + (b.lower()(i) > -kInf);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m, n);
+  Eigen::VectorXd rhs(m);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (b.upper()(i) < kInf) {
+      A(k, i) = 1;
+      rhs(k++) = b.upper()(i);
+    }
+    if (b.lower()(i) > -kInf) {
+      A(k, i) = -1;
+      rhs(k++) = -b.lower()(i);
+    }
+  }
+  return HPolytope(std::move(A), std::move(rhs), b.boundary());
+}
+
+}  // namespace switchyard

@@ -1,0 +1,160 @@
+// Operations with concrete numbers worked out by hand.
+
+#include <switchyard/sets.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <limits>
+
+using namespace switchyard;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+VectorXd vec(std::initializer_list<double> v) {
+  VectorXd r(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) r(i++) = x;
+  return r;
+}
+// Z = (1, 2) + [[1, 0, 1], [0, 2, 1]] xi : the hexagon used by several tests.
+Zonotope hexagon() { return Zonotope(vec({1, 2}), (MatrixXd(2, 3) << 1, 0, 1, 0, 2, 1).finished()); }
+}  // namespace
+
+TEST_CASE("minkowski_sum of zonotopes concatenates generators and adds centers") {
+  const Zonotope a = hexagon();
+  const Zonotope b(vec({-1, 1}), (MatrixXd(2, 1) << 3, 4).finished());
+  const Zonotope s = minkowski_sum(a, b);
+  CHECK(s.center() == vec({0, 3}));
+  CHECK(s.num_generators() == 4);
+  CHECK(s.generators().col(3) == vec({3, 4}));
+  CHECK_THROWS_AS(minkowski_sum(a, Zonotope(vec({0, 0, 0}))), std::invalid_argument);
+}
+
+TEST_CASE("minkowski_sum of boxes and of a zonotope with a box") {
+  const Box a(vec({0, -1}), vec({1, 1}));
+  const Box b(vec({2, 0}), vec({3, 0}));
+  const Box s = minkowski_sum(a, b);
+  CHECK(s.lower() == vec({2, -1}));
+  CHECK(s.upper() == vec({4, 1}));
+  const Zonotope z = minkowski_sum(hexagon(), b);  // b has zero width in coordinate 1
+  CHECK(z.center() == vec({3.5, 2}));
+  CHECK(z.num_generators() == 4);
+  CHECK(z.generators().col(3) == vec({0.5, 0}));
+}
+
+TEST_CASE("linear_map, affine_map, translate") {
+  const MatrixXd M = (MatrixXd(2, 2) << 0, -1, 1, 0).finished();  // rotation by 90 degrees
+  const Zonotope r = linear_map(M, hexagon());
+  CHECK(r.center() == vec({-2, 1}));
+  CHECK(r.generators() == (MatrixXd(2, 3) << 0, -2, -1, 1, 0, 1).finished());
+  const Zonotope a = affine_map(M, hexagon(), vec({1, 1}));
+  CHECK(a.center() == vec({-1, 2}));
+  const MatrixXd P = (MatrixXd(1, 2) << 1, 1).finished();  // to 1-D
+  CHECK(linear_map(P, hexagon()).generators() == (MatrixXd(1, 3) << 1, 2, 2).finished());
+  CHECK(translate(hexagon(), vec({1, -2})).center() == vec({2, 0}));
+  CHECK(translate(Box(vec({0}), vec({1})), vec({2})).upper() == vec({3}));
+  CHECK(translate(Ball(vec({0, 0}), 1), vec({2, 3})).center() == vec({2, 3}));
+  const HPolytope h(MatrixXd::Identity(2, 2), vec({1, 1}));
+  CHECK(translate(h, vec({2, 3})).b() == vec({3, 4}));
+  CHECK_THROWS_AS(linear_map(MatrixXd::Identity(3, 3), hexagon()), std::invalid_argument);
+}
+
+TEST_CASE("cartesian_product and project") {
+  const Zonotope p = cartesian_product(hexagon(), Zonotope(vec({5}), (MatrixXd(1, 1) << 2).finished()));
+  CHECK(p.dim() == 3);
+  CHECK(p.center() == vec({1, 2, 5}));
+  CHECK(p.generators() == (MatrixXd(3, 4) << 1, 0, 1, 0, 0, 2, 1, 0, 0, 0, 0, 2).finished());
+  const Zonotope q = project(p, {2, 0});
+  CHECK(q.center() == vec({5, 1}));
+  CHECK(q.num_generators() == 4);  // columns are kept
+  CHECK(q.generators() == (MatrixXd(2, 4) << 0, 0, 0, 2, 1, 0, 1, 0).finished());
+  const Box b = cartesian_product(Box(vec({0}), vec({1})), Box(vec({2, 3}), vec({4, 5})));
+  CHECK(b.lower() == vec({0, 2, 3}));
+  CHECK(project(b, {1}).upper() == vec({4}));
+  CHECK(project(Ball(vec({1, 2, 3}), 2), {2}).center() == vec({3}));
+  CHECK_THROWS_AS(project(p, {3}), std::invalid_argument);
+  CHECK_THROWS_AS(project(p, {}), std::invalid_argument);
+}
+
+TEST_CASE("interval_hull of the hexagon is [-1, 3] x [-1, 5]") {
+  const Box h = interval_hull(hexagon());
+  CHECK(h.lower() == vec({-1, -1}));
+  CHECK(h.upper() == vec({3, 5}));
+  const Box hb = interval_hull(Ball(vec({1, 0}), 2, Boundary::Open));
+  CHECK(hb.lower() == vec({-1, -2}));
+  CHECK(hb.boundary() == Boundary::Open);
+}
+
+TEST_CASE("support functions") {
+  // h(d) = d.c + |d.g1| + |d.g2| + |d.g3| with d = (1, -1): -1 + 1 + 2 + 0 = 2
+  CHECK(support(hexagon(), vec({1, -1})) == 2.0);
+  CHECK(support(hexagon(), vec({0, 1})) == 5.0);
+  CHECK(support_upper(hexagon(), vec({0, 1})) >= 5.0);
+  CHECK(support_lower(hexagon(), vec({0, 1})) <= 5.0);
+  CHECK(support_upper(hexagon(), vec({1, -1})) == 2.0);  // integers: no rounding
+  CHECK(support_lower(hexagon(), vec({1, -1})) == 2.0);
+  CHECK(support_point(hexagon(), vec({1, -1})) == vec({3, 1}));  // signs (+1, -1, +1)
+  // 0.1 is not a double, but the bounds must bracket the floating-point value.
+  const Zonotope z(vec({0.1}), (MatrixXd(1, 1) << 0.2).finished());
+  CHECK(support_lower(z, vec({1})) <= support(z, vec({1})));
+  CHECK(support_upper(z, vec({1})) >= support(z, vec({1})));
+  CHECK(support_upper(z, vec({1})) > support_lower(z, vec({1})));
+  CHECK(support(Box(vec({-1, 0}), vec({2, 3})), vec({1, -1})) == 2.0);
+  CHECK(support(Ball(vec({1, 1}), 2), vec({3, 4})) == 17.0);  // 7 + 2 * 5
+  CHECK_THROWS_AS(support(hexagon(), vec({1})), std::invalid_argument);
+}
+
+TEST_CASE("vertices_2d of the hexagon, counter-clockwise") {
+  // Generators by angle: (1,0) at 0, (1,1) at 45 deg, (0,2) at 90 deg. Lowest vertex
+  // c - sum = (1,2) - (2,3) = (-1,-1); then +2(1,0) -> (1,-1); +2(1,1) -> (3,1); then the
+  // opposite chain: (3,5), (1,5), (-1,3).
+  const auto v = vertices_2d(hexagon());
+  REQUIRE(v.size() == 6);
+  const std::vector<Eigen::Vector2d> expected = {{-1, -1}, {1, -1}, {3, 1}, {3, 5}, {1, 5}, {-1, 3}};
+  for (std::size_t k = 0; k < 6; ++k) CHECK(v[k] == expected[k]);
+  // CCW: positive signed area; a zonotope's area is 4 sum_{i<j} |det(g_i, g_j)| = 4 (2 + 1 + 2) = 20.
+  double area2 = 0;
+  for (std::size_t k = 0; k < 6; ++k) area2 += v[k].x() * v[(k + 1) % 6].y() - v[(k + 1) % 6].x() * v[k].y();
+  CHECK(area2 == 40.0);
+}
+
+TEST_CASE("vertices_2d merges parallel generators and drops zeros") {
+  const Zonotope z(vec({0, 0}), (MatrixXd(2, 4) << 1, -2, 0, 0, 1, -2, 0, 1).finished());
+  // (1,1) and (-2,-2) are parallel: one direction (3,3); (0,0) dropped; (0,1).
+  const auto v = vertices_2d(z);
+  REQUIRE(v.size() == 4);
+  CHECK(v[0] == Eigen::Vector2d(-3, -4));
+  CHECK(v[1] == Eigen::Vector2d(3, 2));
+  CHECK(v[2] == Eigen::Vector2d(3, 4));
+  CHECK(v[3] == Eigen::Vector2d(-3, -2));
+  CHECK(vertices_2d(Zonotope(vec({1, 2}))).size() == 1);
+  CHECK_THROWS_AS(vertices_2d(Zonotope(vec({1, 2, 3}))), std::invalid_argument);
+}
+
+TEST_CASE("reduce_order Girard: boxes the generators with the smallest ||g||_1 - ||g||_inf") {
+  // 2-D, 5 generators, order 2 -> at most 4: keep 2, box 3.
+  // Scores: (1,1):1, (3,0):0, (0,0.5):0, (2,1):1, (1,-2):1 -> keep (1,1) and (2,1) (ties by column),
+  // box (3,0), (0,0.5), (1,-2) -> diag(4, 2.5).
+  const Zonotope z(vec({0, 0}), (MatrixXd(2, 5) << 1, 3, 0, 2, 1, 1, 0, 0.5, 1, -2).finished());
+  const Zonotope r = reduce_order(z, 2);
+  CHECK(r.num_generators() == 4);
+  CHECK(r.generators() == (MatrixXd(2, 4) << 1, 2, 4, 0, 1, 1, 0, 2.5).finished());
+  CHECK(reduce_order(z, 3).num_generators() == 5);  // already small enough
+  const Zonotope box = reduce_order(z, 1);
+  CHECK(box.generators() == (MatrixXd(2, 2) << 7, 0, 0, 4.5).finished());
+  CHECK_THROWS_AS(reduce_order(z, 0.5), std::invalid_argument);
+}
+
+TEST_CASE("to_zonotope and halfspaces of a box") {
+  const Box b(vec({0, 1, -2}), vec({2, 1, 2}));
+  const Zonotope z = to_zonotope(b);
+  CHECK(z.center() == vec({1, 1, 0}));
+  CHECK(z.generators() == (MatrixXd(3, 2) << 1, 0, 0, 0, 0, 2).finished());
+  const double inf = std::numeric_limits<double>::infinity();
+  const HPolytope h = halfspaces(Box(vec({0, -inf}), vec({1, 3})));
+  CHECK(h.num_constraints() == 3);
+  CHECK(h.b() == vec({1, 0, 3}));
+  CHECK_THROWS_AS(to_zonotope(Box(vec({0, -inf}), vec({1, 3}))), std::invalid_argument);
+}
