@@ -2,8 +2,10 @@
 // The consistency test S_i(r_i) ⊆ Pre_i(S_j(r_j), r_i) (Definition 3, eq. 3.3) and the set
 // R^ij of consistent reference pairs (eq. 3.5), as the graph module consumes them.
 
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -70,11 +72,29 @@ struct PairAnalysis {
 struct PairOptions {
   bool largest_product_when_not_product = false;  ///< beyond the paper: offer a product inside
   double horizon = std::numeric_limits<double>::infinity();
+  /// Grid of reference pairs (points per reference axis) used to find consistent pairs, the
+  /// candidate product box and NotProduct witnesses; every verdict is then proven exactly on
+  /// boxes (box-in-polytope) or points, never read off the grid.
+  int grid_points = 9;
+  /// Unbounded reference coordinates (hover: R²) are explored on [-cap, cap] (a product box may
+  /// still come out unbounded when the inequalities do not involve that coordinate).
+  double unbounded_cap = 100.0;
 };
 
 /// R^ij for the ordered pair (from, to). Uses the affine-in-reference structure: the tube of
 /// `from` is computed once (mode_tube) and reused for every target and every reference.
 PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, const ModeTube& from_tube,
                           const PairOptions& options = {});
+
+/// Whether every pair of the product box from_box × to_box is proven consistent (exact test of
+/// the box against each time's polytope of the inner approximation of R^ij). On success,
+/// entry bounds over the box: [earliest possible entry, latest t*]. Unbounded boxes allowed.
+struct BoxCheck {
+  bool consistent = false;
+  double entry_lower = 0.0;
+  double entry_upper = 0.0;
+};
+BoxCheck check_product_box(const SetpointMode& from, const SetpointMode& to, const ModeTube& from_tube,
+                           const Box& from_box, const Box& to_box, double horizon = std::numeric_limits<double>::infinity());
 
 }  // namespace switchyard::reach

@@ -1,0 +1,189 @@
+// consistent_switch: the per-point decision of (3.3). docs/reach.md, "Verdicts".
+#include <switchyard/reach/pair_analysis.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "consistency_detail.hpp"
+#include "internal.hpp"
+#include "pair_table.hpp"
+
+namespace switchyard::reach {
+namespace detail {
+
+void check_pair_inputs(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, const char* who) {
+  if (from.state_dim() != to.state_dim())
+    throw std::invalid_argument(fmt::format("{}: modes '{}' and '{}' have different state dimensions ({} and {})", who,
+                                            from.name, to.name, from.state_dim(), to.state_dim()));
+  if (tube.mode_name != from.name || tube.k != static_cast<Eigen::Index>(from.tracked.size()) ||
+      tube.m != from.reference_dim() || !tube.cache)
+    throw std::invalid_argument(
+        fmt::format("{}: the tube was not computed by mode_tube for mode '{}' (it belongs to '{}')", who, from.name,
+                    tube.mode_name));
+}
+
+void check_reference(const SetpointMode& mode, const Eigen::VectorXd& r, const char* who) {
+  if (r.size() != mode.reference_dim())
+    throw std::invalid_argument(fmt::format("{}: reference of mode '{}' must have size {}, got {}", who, mode.name,
+                                            mode.reference_dim(), r.size()));
+  if (!r.allFinite()) throw std::invalid_argument(fmt::format("{}: reference of mode '{}' has NaN or inf", who, mode.name));
+  const auto& R = mode.references;
+  for (Eigen::Index l = 0; l < r.size(); ++l)
+    if (r(l) < R.lower()(l) || r(l) > R.upper()(l) ||
+        (R.boundary() == Boundary::Open && (r(l) == R.lower()(l) || r(l) == R.upper()(l))))
+      throw std::invalid_argument(fmt::format("{}: reference {} of mode '{}' is outside R_{} (coordinate {})", who,
+                                              fmt::join(r.data(), r.data() + r.size(), ", "), mode.name, mode.name, l));
+}
+
+namespace {
+// Σ_l coef_l · r_l over the box [lo, hi], in intervals; zero coefficients skipped (so
+// unbounded coordinates the expression does not depend on are fine). nullopt when unbounded.
+std::optional<Interval> affine_over_box(double c0, const Eigen::Ref<const Eigen::RowVectorXd>& coef,
+                                        const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  Interval s(c0);
+  for (Eigen::Index l = 0; l < coef.size(); ++l) {
+    if (coef(l) == 0.0) continue;
+    if (!std::isfinite(lo(l)) || !std::isfinite(hi(l))) return std::nullopt;
+    s += Interval(coef(l)) * Interval(lo(l), hi(l));
+  }
+  return s;
+}
+}  // namespace
+
+std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, const SetpointMode& to,
+                                                   const ModeTube& tube, const PairTable& table,
+                                                   const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi,
+                                                   const Eigen::VectorXd& rj_lo, const Eigen::VectorXd& rj_hi) {
+  if (!tube.zero_disturbance_admissible) return std::nullopt;
+  const Eigen::Index n = from.state_dim();
+  const auto tp = tracked_position(from);
+  // x*(r_i) − shift r_i ∈ base_i for every r_i of the box: an interval box inside the ProductSet.
+  Eigen::VectorXd lo(n), hi(n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    if (tp[static_cast<std::size_t>(c)] < 0) {
+      lo(c) = hi(c) = 0.0;  // free: unbounded in the base set, any value will do
+      continue;
+    }
+    Interval w(from.equilibrium_offset(c));
+    for (Eigen::Index l = 0; l < ri_lo.size(); ++l) {
+      const Interval coef = Interval(from.equilibrium_map(c, l)) - Interval(from.initial_shift(c, l));
+      if (boost::numeric::lower(coef) == 0.0 && boost::numeric::upper(coef) == 0.0) continue;
+      if (!std::isfinite(ri_lo(l)) || !std::isfinite(ri_hi(l))) return std::nullopt;
+      w += coef * Interval(ri_lo(l), ri_hi(l));
+    }
+    lo(c) = boost::numeric::lower(w);
+    hi(c) = boost::numeric::upper(w);
+  }
+  {
+    Eigen::VectorXd mid = 0.5 * (lo + hi);
+    Eigen::VectorXd rad(n);
+    {
+      RoundUpward up;
+      rad = (hi - mid).cwiseMax(mid - lo);
+    }
+    const Zonotope pt(mid, rad.asDiagonal().toDenseMatrix());
+    if (!contains(from.initial_base, pt).holds()) return std::nullopt;
+  }
+  // x*_T(r_i) outside the closure of S_j(r_j): some outer row a·x_T + ar·r_j > b, in intervals.
+  const Eigen::Index k = tube.k;
+  for (std::size_t q = 0; q < table.out_a.size(); ++q) {
+    Interval s(0.0);
+    bool ok = true;
+    for (Eigen::Index a = 0; a < k && ok; ++a) {
+      const double coef = table.out_a[q](a);
+      if (coef == 0.0) continue;
+      const Eigen::Index c = from.tracked[static_cast<std::size_t>(a)];
+      auto xc = affine_over_box(from.equilibrium_offset(c), from.equilibrium_map.row(c), ri_lo, ri_hi);
+      if (!xc) ok = false; else s += Interval(coef) * *xc;
+    }
+    if (!ok) continue;
+    auto sj = affine_over_box(0.0, table.out_ar[q].transpose(), rj_lo, rj_hi);
+    if (!sj) continue;
+    s += *sj;
+    if (boost::numeric::lower(s) > table.out_b[q]) {
+      return fmt::format(
+          "the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, its trajectory stays there "
+          "forever; it lies outside the closure of S_{1}(r_{1}) (outer row {2})",
+          from.name, to.name, q);
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> equilibrium_witness(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
+                                               const PairTable& table, const Eigen::VectorXd& ri,
+                                               const Eigen::VectorXd& rj, Eigen::VectorXd& witness) {
+  auto why = equilibrium_witness_box(from, to, tube, table, ri, ri, rj, rj);
+  if (why) {
+    const auto tp = tracked_position(from);
+    witness = from.equilibrium(ri);
+    for (Eigen::Index c = 0; c < from.state_dim(); ++c)
+      if (tp[static_cast<std::size_t>(c)] < 0) witness(c) = 0.0;
+  }
+  return why;
+}
+
+ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
+                         const PairTable& table, const Eigen::VectorXd& ri, const Eigen::VectorXd& rj,
+                         double horizon, bool want_witness) {
+  ConsistencyResult res;
+  if (table.structural_fail) {
+    res.verdict = Consistency::NotConsistent;
+    res.reason = table.structural_reason;
+    return res;
+  }
+  if (table.unsupported) {
+    res.verdict = Consistency::Unknown;
+    res.reason = table.unsupported_reason;
+    return res;
+  }
+  PointScan ps;
+  {
+    RoundUpward up;
+    ps = scan_point(table, ri.data(), rj.data(), horizon);
+  }
+  if (ps.entered) {
+    res.verdict = Consistency::Consistent;
+    res.entry_upper = table.times[ps.entry_sample];
+    res.entry_lower = std::min(table.times[ps.first_possible], res.entry_upper);
+    res.reason = fmt::format(
+        "the tube of S_{0}(r_{0}) lies inside an inner approximation of S_{1}(r_{1}) at t* = {2:.4g} s and inside "
+        "X_{0} on [0, t*]; no state can enter before {3:.4g} s",
+        from.name, to.name, res.entry_upper, res.entry_lower);
+    return res;
+  }
+  if (want_witness) {
+    Eigen::VectorXd w;
+    if (auto why = equilibrium_witness(from, to, tube, table, ri, rj, w)) {
+      res.verdict = Consistency::NotConsistent;
+      res.reason = *why;
+      res.witness = w;
+      return res;
+    }
+  }
+  res.verdict = Consistency::Unknown;
+  if (ps.x_failed)
+    res.reason = fmt::format(
+        "undecided: X_{} could not be shown on [{:.4g}, {:.4g}] s before the tube entered S_{}", from.name,
+        table.times[ps.x_fail_segment], table.times[ps.x_fail_segment + 1], to.name);
+  else
+    res.reason = fmt::format("undecided: the tube did not enter the inner approximation of S_{} by t = {:.4g} s{}", to.name,
+                             std::min(horizon, table.times.back()),
+                             tube.converged ? " (the tube had converged)" : "");
+  return res;
+}
+
+}  // namespace detail
+
+ConsistencyResult consistent_switch(const SetpointMode& from, const SetpointMode& to, const Eigen::VectorXd& r_from,
+                                    const Eigen::VectorXd& r_to, const ModeTube& tube, const ConsistencyOptions& options) {
+  detail::check_pair_inputs(from, to, tube, "consistent_switch");
+  detail::check_reference(from, r_from, "consistent_switch");
+  detail::check_reference(to, r_to, "consistent_switch");
+  const auto table = detail::pair_table(from, to, tube);
+  return detail::decide(from, to, tube, *table, r_from, r_to, options.horizon, true);
+}
+
+}  // namespace switchyard::reach

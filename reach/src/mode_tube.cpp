@@ -1,0 +1,507 @@
+// The reach tube of one mode. Representation and soundness argument: docs/reach.md, "Tubes".
+#include <switchyard/reach/mode_tube.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "internal.hpp"
+#include "pair_table.hpp"
+
+namespace switchyard::reach {
+namespace {
+
+using detail::gamma_n;
+using detail::kInf;
+using detail::kUnitMargin;
+
+// |c| + |G| 1, an upper bound of the absolute values over the zonotope (upward rounding).
+Eigen::VectorXd abs_hull(const Eigen::VectorXd& c, const Eigen::MatrixXd& G) {
+  RoundUpward up;
+  Eigen::VectorXd r = c.cwiseAbs();
+  for (Eigen::Index j = 0; j < G.cols(); ++j) r += G.col(j).cwiseAbs();
+  return r;
+}
+
+// Upper bound of |M| v for nonnegative v (upward rounding); M may have any sign.
+Eigen::VectorXd abs_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {
+  RoundUpward up;
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(M.rows());
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i) r(i) += std::abs(M(i, j)) * v(j);
+  return r;
+}
+
+Eigen::MatrixXd abs_mul_mat(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) {
+  RoundUpward up;
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(M.rows(), N.cols());
+  for (Eigen::Index j = 0; j < N.cols(); ++j)
+    for (Eigen::Index l = 0; l < M.cols(); ++l) {
+      const double nl = std::abs(N(l, j));
+      if (nl == 0.0) continue;
+      for (Eigen::Index i = 0; i < M.rows(); ++i) r(i, j) += std::abs(M(i, l)) * nl;
+    }
+  return r;
+}
+
+// Girard's reduction in place: at most `budget` columns (budget >= k), the removed generators
+// (smallest ||g||_1 − ||g||_inf) enclosed in their interval hull (k axis generators).
+void reduce_girard(Eigen::MatrixXd& G, Eigen::Index budget, std::vector<double>& score, std::vector<Eigen::Index>& idx) {
+  const Eigen::Index k = G.rows();
+  const Eigen::Index g = G.cols();
+  if (g <= budget) return;
+  const Eigen::Index keep = std::max<Eigen::Index>(budget - k, 0);
+  score.resize(static_cast<std::size_t>(g));
+  idx.resize(static_cast<std::size_t>(g));
+  for (Eigen::Index j = 0; j < g; ++j) {
+    score[static_cast<std::size_t>(j)] = G.col(j).lpNorm<1>() - G.col(j).lpNorm<Eigen::Infinity>();
+    idx[static_cast<std::size_t>(j)] = j;
+  }
+  if (keep > 0)
+    std::nth_element(idx.begin(), idx.begin() + keep - 1, idx.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return score[static_cast<std::size_t>(a)] > score[static_cast<std::size_t>(b)];
+    });
+  Eigen::MatrixXd R(k, keep + k);
+  Eigen::VectorXd box = Eigen::VectorXd::Zero(k);
+  {
+    RoundUpward up;
+    for (Eigen::Index q = keep; q < g; ++q) box += G.col(idx[static_cast<std::size_t>(q)]).cwiseAbs();
+  }
+  for (Eigen::Index q = 0; q < keep; ++q) R.col(q) = G.col(idx[static_cast<std::size_t>(q)]);
+  R.rightCols(k) = box.asDiagonal();
+  G = std::move(R);
+}
+
+struct InputStep {
+  Eigen::VectorXd c;    // Γ B c_W
+  Eigen::MatrixXd G;    // Γ B G_W
+  Eigen::VectorXd box;  // radius of the remaining error box
+  Eigen::VectorXd seg;  // radius of a box enclosing V_τ, τ ∈ [0, δ] (centered at 0)
+};
+
+InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const ExpAndIntegral& ei,
+                          const Eigen::MatrixXd& F1, double delta) {
+  InputStep s;
+  const Eigen::Index k = B.rows();
+  const Eigen::VectorXd Bc = B * W.center();
+  const Eigen::MatrixXd BG = B * W.generators();
+  s.c = ei.gamma.mid * Bc;
+  s.G = ei.gamma.mid * BG;
+  const Eigen::VectorXd absBc = Bc.cwiseAbs();
+  const Eigen::VectorXd absBG1 = abs_hull(Eigen::VectorXd::Zero(k), BG);
+  // Error of fl(B c_W), fl(B G_W): γ_p |B| (|c_W| + |G_W| 1).
+  const Eigen::VectorXd eB = abs_mul(B, abs_hull(W.center(), W.generators())) * gamma_n(B.cols());
+  const Eigen::VectorXd magB = [&] {
+    RoundUpward up;
+    return (absBc + absBG1 + eB).eval();
+  }();
+  const Eigen::MatrixXd absGamma = [&] {
+    RoundUpward up;
+    return (ei.gamma.mid.cwiseAbs() + ei.gamma.rad).eval();
+  }();
+  const Eigen::VectorXd t1 = abs_mul(ei.gamma.rad, magB);
+  const Eigen::VectorXd t2 = abs_mul(absGamma, eB);
+  const Eigen::VectorXd t3 = abs_mul(ei.gamma.mid, magB) * gamma_n(k);
+  const Eigen::VectorXd t4 = abs_mul(F1, absBG1 + eB);
+  const Eigen::MatrixXd IpF1 = Eigen::MatrixXd::Identity(k, k) + F1;
+  const Eigen::VectorXd t5 = abs_mul(IpF1, magB);
+  {
+    RoundUpward up;
+    s.box = t1 + t2 + t3 + t4 * delta;
+    s.seg = t5 * delta * (1.0 + 4.0 * gamma_n(k));
+    s.box.array() += detail::underflow_pad(k);
+  }
+  return s;
+}
+
+}  // namespace
+
+Zonotope ModeTube::point_set(std::size_t sample) const {
+  const auto& P = phi.at(sample);
+  Eigen::VectorXd c = offset + P.mid * y0_center + v_center[sample];
+  const Eigen::Index g0 = y0_generators.cols();
+  const Eigen::Index gv = v_generators[sample].cols();
+  Eigen::MatrixXd G(k, g0 + gv + k);
+  G.leftCols(g0) = P.mid * y0_generators;
+  G.middleCols(g0, gv) = v_generators[sample];
+  const Eigen::VectorXd y0abs = abs_hull(y0_center, y0_generators);
+  Eigen::VectorXd box = abs_mul(P.rad, y0abs);
+  const Eigen::VectorXd mag = abs_mul(P.mid, y0abs);
+  const Eigen::VectorXd vabs = abs_hull(v_center[sample], Eigen::MatrixXd::Zero(k, 0));
+  {
+    RoundUpward up;
+    box += mag * (2.0 * gamma_n(k + 2)) + (offset.cwiseAbs() + vabs) * (2.0 * gamma_n(2));
+    box.array() += detail::underflow_pad(k);
+  }
+  G.rightCols(k) = box.asDiagonal();
+  return Zonotope(std::move(c), std::move(G));
+}
+
+MatrixEnclosure ModeTube::point_map(std::size_t sample) const {
+  const auto& P = phi.at(sample);
+  MatrixEnclosure M{E + P.mid * S, abs_mul_mat(P.rad, S)};
+  const Eigen::MatrixXd mag = abs_mul_mat(P.mid, S);
+  RoundUpward up;
+  M.rad += (mag + E.cwiseAbs()) * (2.0 * gamma_n(k + 1));
+  return M;
+}
+
+Zonotope ModeTube::segment_set(std::size_t sample) const {
+  if (sample + 1 >= phi.size()) throw std::out_of_range("ModeTube::segment_set: no segment after the last sample");
+  const auto& P0 = phi[sample];
+  const auto& P1 = phi[sample + 1];
+  const Eigen::MatrixXd Pm = 0.5 * (P0.mid + P1.mid);
+  const Eigen::MatrixXd Pd = 0.5 * (P1.mid - P0.mid);
+  const Eigen::Index g0 = y0_generators.cols();
+  const Eigen::Index gv = v_generators[sample].cols();
+  Eigen::VectorXd c = offset + Pm * y0_center + v_center[sample];
+  Eigen::MatrixXd G(k, 2 * g0 + 1 + gv + k);
+  G.leftCols(g0) = Pm * y0_generators;
+  G.col(g0) = Pd * y0_center;
+  G.middleCols(g0 + 1, g0) = Pd * y0_generators;
+  G.middleCols(2 * g0 + 1, gv) = v_generators[sample];
+  const Eigen::VectorXd y0abs = abs_hull(y0_center, y0_generators);
+  Eigen::VectorXd box = abs_mul(phi_seg_extra[sample], y0abs);
+  const Eigen::VectorXd mag = abs_mul(P0.mid, y0abs) + abs_mul(P1.mid, y0abs);
+  {
+    RoundUpward up;
+    box += v_seg_extra[sample] + mag * (2.0 * gamma_n(k + 2)) +
+           (offset.cwiseAbs() + v_center[sample].cwiseAbs()) * (2.0 * gamma_n(2));
+    box.array() += detail::underflow_pad(k);
+  }
+  G.rightCols(k) = box.asDiagonal();
+  Zonotope z(std::move(c), std::move(G));
+  return z;
+}
+
+MatrixEnclosure ModeTube::segment_map(std::size_t sample) const {
+  if (sample + 1 >= phi.size()) throw std::out_of_range("ModeTube::segment_map: no segment after the last sample");
+  const auto& P0 = phi[sample];
+  const auto& P1 = phi[sample + 1];
+  const Eigen::MatrixXd Pm = 0.5 * (P0.mid + P1.mid);
+  MatrixEnclosure M{E + Pm * S, Eigen::MatrixXd()};
+  Eigen::MatrixXd spread;
+  {
+    RoundUpward up;
+    spread = (P1.mid - P0.mid).cwiseAbs() * 0.5 + phi_seg_extra[sample];
+    // rounding of Pm and of (P1 − P0)/2 itself
+    spread += (P0.mid.cwiseAbs() + P1.mid.cwiseAbs()) * (2.0 * kUnitMargin());
+  }
+  M.rad = abs_mul_mat(spread, S);
+  const Eigen::MatrixXd mag = abs_mul_mat(Pm, S);
+  RoundUpward up;
+  M.rad += (mag + E.cwiseAbs()) * (2.0 * gamma_n(k + 1));
+  return M;
+}
+
+void ModeTube::clear_cache() { cache = std::make_shared<detail::TubeCache>(); }
+
+Zonotope ModeTube::disturbance_set(std::size_t sample) const {
+  return Zonotope(v_center.at(sample), v_generators.at(sample));
+}
+
+ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
+  validate(mode);
+  if (!(opt.step > 0) || !std::isfinite(opt.step)) throw std::invalid_argument("mode_tube: step must be finite and > 0");
+  if (!(opt.horizon > 0)) throw std::invalid_argument("mode_tube: horizon must be > 0");
+  if (opt.max_order < 2) throw std::invalid_argument("mode_tube: max_order must be >= 2");
+  if (opt.ball_generators < 2) throw std::invalid_argument("mode_tube: ball_generators must be >= 2");
+  const double delta = opt.step;
+  const Eigen::Index k = static_cast<Eigen::Index>(mode.tracked.size());
+  const Eigen::Index m = mode.reference_dim();
+  const auto tp = detail::tracked_position(mode);
+  ModeTube tube;
+  tube.mode_name = mode.name;
+  tube.k = k;
+  tube.m = m;
+  tube.tracked = mode.tracked;
+  tube.offset.resize(k);
+  tube.E.resize(k, m);
+  tube.S.resize(k, m);
+  for (Eigen::Index a = 0; a < k; ++a) {
+    const Eigen::Index c = mode.tracked[static_cast<std::size_t>(a)];
+    tube.offset(a) = mode.equilibrium_offset(c);
+    tube.E.row(a) = mode.equilibrium_map.row(c);
+    tube.S.row(a) = mode.initial_shift.row(c) - mode.equilibrium_map.row(c);
+  }
+  // --- Y0: outer zonotope of base_T, then minus offset_T --------------------------------------
+  Eigen::VectorXd c0 = Eigen::VectorXd::Zero(k);
+  std::vector<Eigen::VectorXd> gens;
+  std::vector<std::string> approx;
+  for (const auto& entry : mode.initial_base.blocks()) {
+    const auto& C = entry.coords;
+    const auto d = static_cast<Eigen::Index>(C.size());
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, Box>) {
+            for (Eigen::Index l = 0; l < d; ++l) {
+              const Eigen::Index p = tp[static_cast<std::size_t>(C[static_cast<std::size_t>(l)])];
+              if (p < 0) continue;
+              const double lo = s.lower()(l), hi = s.upper()(l);
+              if (!std::isfinite(lo) || !std::isfinite(hi))
+                throw std::invalid_argument(fmt::format("mode_tube: mode '{}': the initial set is unbounded on {}",
+                                                        mode.name, detail::coord_name(mode, C[static_cast<std::size_t>(l)])));
+              const double mid = lo + 0.5 * (hi - lo);
+              double rad;
+              {
+                RoundUpward up;
+                rad = std::max(hi - mid, mid - lo);
+              }
+              c0(p) = mid;
+              if (rad > 0) {
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(p) = rad;
+                gens.push_back(g);
+              }
+            }
+          } else if constexpr (std::is_same_v<T, Ball>) {
+            std::vector<Eigen::Index> pos;
+            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
+            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
+            const double rho = s.radius();
+            if (d == 2) {
+              const int q = opt.ball_generators;
+              const double len = rho * std::tan(std::numbers::pi / (2.0 * q)) * (1.0 + 1e-9);
+              for (int j = 0; j < q; ++j) {
+                const double th = std::numbers::pi * j / q;
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(pos[0]) = len * std::cos(th);
+                g(pos[1]) = len * std::sin(th);
+                gens.push_back(g);
+              }
+              approx.push_back(fmt::format("2-D ball of radius {} -> regular {}-gon (circumradius x{:.4f})", rho, 2 * q,
+                                           1.0 / std::cos(std::numbers::pi / (2.0 * q))));
+            } else {
+              for (Eigen::Index l = 0; l < d; ++l) {
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(pos[static_cast<std::size_t>(l)]) = rho * (1.0 + 1e-12);
+                gens.push_back(g);
+              }
+              approx.push_back(fmt::format("{}-D ball of radius {} -> its bounding box (corners x{:.4f})", d, rho,
+                                           std::sqrt(static_cast<double>(d))));
+            }
+          } else if constexpr (std::is_same_v<T, Zonotope>) {
+            std::vector<Eigen::Index> pos;
+            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
+            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
+            for (Eigen::Index j = 0; j < s.num_generators(); ++j) {
+              Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+              for (Eigen::Index l = 0; l < d; ++l) g(pos[static_cast<std::size_t>(l)]) = s.generators()(l, j);
+              gens.push_back(g);
+            }
+          } else {
+            throw std::invalid_argument(fmt::format(
+                "mode_tube: mode '{}': HPolytope blocks in the initial set are not supported (use Box, Ball or Zonotope)",
+                mode.name));
+          }
+        },
+        entry.set);
+  }
+  // Subtract the offset; the rounding error goes to an axis box.
+  Eigen::VectorXd y0c = c0 - tube.offset;
+  Eigen::VectorXd err;
+  {
+    RoundUpward up;
+    err = (c0.cwiseAbs() + tube.offset.cwiseAbs()) * kUnitMargin();
+  }
+  Eigen::MatrixXd Y0G(k, static_cast<Eigen::Index>(gens.size()) + k);
+  for (std::size_t j = 0; j < gens.size(); ++j) Y0G.col(static_cast<Eigen::Index>(j)) = gens[j];
+  Y0G.rightCols(k) = err.asDiagonal();
+  {
+    // Drop zero columns.
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index j = 0; j < Y0G.cols(); ++j)
+      if (Y0G.col(j).cwiseAbs().maxCoeff() > 0) keep.push_back(j);
+    Eigen::MatrixXd T(k, static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t j = 0; j < keep.size(); ++j) T.col(static_cast<Eigen::Index>(j)) = Y0G.col(keep[j]);
+    Y0G = std::move(T);
+  }
+  const double half_order = std::max(1.0, 0.5 * opt.max_order);
+  if (static_cast<double>(Y0G.cols()) > half_order * static_cast<double>(k)) {
+    Zonotope red = reduce_order(Zonotope(y0c, Y0G), half_order);
+    Y0G = red.generators();
+    approx.push_back(fmt::format("initial zonotope reduced to order {}", half_order));
+  }
+  tube.y0_center = y0c;
+  tube.y0_generators = Y0G;
+  tube.initial_approximation = approx.empty() ? std::string("exact (boxes/zonotopes)") : fmt::format("{}", fmt::join(approx, "; "));
+  const Eigen::Index g0 = Y0G.cols();
+  Eigen::Index budget_v = static_cast<Eigen::Index>(opt.max_order) * k - g0 - k;
+  budget_v = std::max(budget_v, k);
+
+  // --- matrices -------------------------------------------------------------------------------
+  const Eigen::MatrixXd& A = mode.dynamics.A;
+  const ExpAndIntegral ei = expm_and_integral(A, delta);
+  const auto [F1, F2] = abs_exp_remainders(A, delta);
+  const Eigen::MatrixXd absPhiStep = [&] {
+    RoundUpward up;
+    return (ei.phi.mid.cwiseAbs() + ei.phi.rad).eval();
+  }();
+  (void)absPhiStep;
+  // Disturbance pieces (and their interval-hull merges for steps that straddle a boundary).
+  const auto& pieces = mode.dynamics.disturbance;
+  const Eigen::MatrixXd& B = mode.dynamics.B;
+  std::map<std::pair<std::size_t, std::size_t>, InputStep> steps;
+  auto input_for = [&](std::size_t q0, std::size_t q1) -> const InputStep& {
+    auto key = std::make_pair(q0, q1);
+    auto it = steps.find(key);
+    if (it != steps.end()) return it->second;
+    Zonotope W = pieces[q0].set;
+    if (q1 > q0) {
+      Eigen::VectorXd lo = interval_hull(pieces[q0].set).lower(), hi = interval_hull(pieces[q0].set).upper();
+      for (std::size_t q = q0 + 1; q <= q1; ++q) {
+        const Box bq = interval_hull(pieces[q].set);
+        lo = lo.cwiseMin(bq.lower());
+        hi = hi.cwiseMax(bq.upper());
+      }
+      W = to_zonotope(Box(lo, hi));
+    }
+    return steps.emplace(key, make_input_step(B, W, ei, F1, delta)).first->second;
+  };
+  for (const auto& piece : pieces) {
+    const auto r = contains(piece.set, Eigen::VectorXd::Zero(piece.set.dim()));
+    if (!r.holds()) tube.zero_disturbance_admissible = false;
+  }
+  auto piece_at = [&](double t) -> std::size_t {
+    std::size_t q = 0;
+    while (q + 1 < pieces.size() && !(t < pieces[q].until)) ++q;
+    return q;
+  };
+
+  // --- Φ(t_k): anchors every kStride steps, short chains in between -------------------------
+  constexpr int kStride = 16;
+  std::vector<MatrixEnclosure> chain;  // Φ(j δ), j = 0..kStride
+  chain.push_back({Eigen::MatrixXd::Identity(k, k), Eigen::MatrixXd::Zero(k, k)});
+  auto mul_enc = [&](const MatrixEnclosure& X, const MatrixEnclosure& Y) {
+    MatrixEnclosure Z{X.mid * Y.mid, Eigen::MatrixXd()};
+    const Eigen::MatrixXd ax = X.mid.cwiseAbs(), ay = Y.mid.cwiseAbs();
+    RoundUpward up;
+    Z.rad = ax * Y.rad + X.rad * (ay + Y.rad) + (ax * ay) * gamma_n(k);
+    Z.rad.array() += detail::underflow_pad(k);
+    return Z;
+  };
+  for (int j = 1; j <= kStride; ++j) chain.push_back(mul_enc(chain.back(), ei.phi));
+  const MatrixEnclosure phi_stride = expm_enclosure(A, kStride * delta);
+  MatrixEnclosure anchor = chain[0];
+
+  const auto K_max = static_cast<std::size_t>(std::ceil(opt.horizon / delta - 1e-9));
+  tube.times.reserve(std::min<std::size_t>(K_max + 1, 100000));
+  tube.times.push_back(0.0);
+  tube.phi.push_back(chain[0]);
+  tube.v_center.push_back(Eigen::VectorXd::Zero(k));
+  tube.v_generators.push_back(Eigen::MatrixXd::Zero(k, 0));
+
+  const double h0 = abs_hull(y0c, Y0G).maxCoeff();
+  const double s0 = tube.S.size() ? tube.S.cwiseAbs().maxCoeff() : 0.0;
+  int calm = 0;
+  std::vector<double> score;
+  std::vector<Eigen::Index> idx;
+  Eigen::VectorXd prev_hull = Eigen::VectorXd::Zero(k);
+  // Workspace (no allocation inside the loop except the stored sets).
+  const Eigen::MatrixXd absPhiMid = ei.phi.mid.cwiseAbs();
+  const Eigen::Index pmax = pieces.empty() ? 0 : B.cols();
+  Eigen::MatrixXd work(k, budget_v + pmax + k);
+  Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k), sum_abs(k);
+  tube.phi.reserve(std::min<std::size_t>(K_max + 1, 1000000));
+  tube.v_center.reserve(tube.phi.capacity());
+  tube.v_generators.reserve(tube.phi.capacity());
+  tube.phi_seg_extra.reserve(tube.phi.capacity());
+  tube.v_seg_extra.reserve(tube.phi.capacity());
+  for (std::size_t step = 0; step < K_max; ++step) {
+    const double t0 = static_cast<double>(step) * delta;
+    const double t1 = static_cast<double>(step + 1) * delta;
+    // Φ_{step+1}: anchor × short chain (no long product chains: no wrapping of the radii).
+    const int j = static_cast<int>((step + 1) % kStride);
+    if (j == 0) {
+      MatrixEnclosure next = mul_enc(anchor, phi_stride);
+      const double tol = 1e-12 * (1.0 + next.mid.cwiseAbs().maxCoeff());
+      if (next.rad.maxCoeff() > tol) next = expm_enclosure(A, t1);
+      anchor = next;
+      tube.phi.push_back(anchor);
+    } else {
+      tube.phi.push_back(mul_enc(anchor, chain[static_cast<std::size_t>(j)]));
+    }
+    const MatrixEnclosure& Pk = tube.phi[step];
+    const MatrixEnclosure& Pk1 = tube.phi[step + 1];
+    // V_{step+1} = reduce(Φ_δ V ⊕ V_δ(W on [t0, t1))), rounding errors in an axis box.
+    const Eigen::VectorXd& vc = tube.v_center[step];
+    const Eigen::MatrixXd& vG = tube.v_generators[step];
+    const Eigen::Index g = vG.cols();
+    const InputStep* in = nullptr;
+    if (!pieces.empty()) {
+      const std::size_t q0 = piece_at(t0);
+      std::size_t q1 = q0;
+      while (q1 + 1 < pieces.size() && pieces[q1].until < t1) ++q1;
+      in = &input_for(q0, q1);
+    }
+    const Eigen::Index pin = in ? in->G.cols() : 0;
+    const Eigen::Index cols = g + pin + k;
+    auto nG = work.leftCols(cols);
+    nG.leftCols(g).noalias() = ei.phi.mid * vG;
+    nc.noalias() = ei.phi.mid * vc;
+    if (in) {
+      nG.middleCols(g, pin) = in->G;
+      sum_abs = nc.cwiseAbs() + in->c.cwiseAbs();
+      nc += in->c;
+    }
+    Eigen::MatrixXd pextra;
+    {
+      RoundUpward up;
+      vabs = vc.cwiseAbs();
+      for (Eigen::Index q = 0; q < g; ++q) vabs += vG.col(q).cwiseAbs();
+      box.noalias() = ei.phi.rad * vabs;
+      box.noalias() += (absPhiMid * vabs) * gamma_n(k);
+      vseg.noalias() = F1 * vabs;
+      if (in) {
+        box += in->box + sum_abs * (2.0 * kUnitMargin());
+        vseg += in->seg;
+      }
+      box.array() += detail::underflow_pad(k);
+      vseg *= (1.0 + 4.0 * gamma_n(k));
+      pextra = (Pk.mid.cwiseAbs() + Pk.rad) * F2 + Pk.rad.cwiseMax(Pk1.rad);
+    }
+    nG.rightCols(k) = box.asDiagonal();
+    Eigen::MatrixXd stored;
+    if (cols <= budget_v) {
+      stored = nG;
+    } else {
+      stored = nG;
+      reduce_girard(stored, budget_v, score, idx);
+    }
+    tube.phi_seg_extra.push_back(std::move(pextra));
+    tube.v_seg_extra.push_back(vseg);
+    tube.times.push_back(t1);
+    tube.v_center.push_back(nc);
+    tube.v_generators.push_back(std::move(stored));
+    // Convergence (stopping rule).
+    if (opt.stop_when_converged && (pieces.empty() || piece_at(t1) + 1 == pieces.size())) {
+      const Eigen::MatrixXd absP = Pk1.mid.cwiseAbs() + Pk1.rad;
+      const double hk = (absP * abs_hull(y0c, Y0G)).maxCoeff();
+      const double sk = tube.S.size() ? (absP * tube.S.cwiseAbs()).maxCoeff() : 0.0;
+      const Eigen::VectorXd hull = abs_hull(tube.v_center.back(), tube.v_generators.back());
+      // "Stopped growing": no coordinate of the hull exceeds the running maximum by more than
+      // the relative tolerance (order reduction makes the hull wobble; it may shrink).
+      const double dv = (hull - prev_hull).cwiseMax(0.0).maxCoeff();
+      const bool ok = hk <= opt.convergence_tolerance * std::max(h0, 1e-300) &&
+                      sk <= opt.convergence_tolerance * std::max(s0, 1e-300) &&
+                      dv <= opt.disturbance_tolerance * std::max(hull.maxCoeff(), 1e-300);
+      prev_hull = prev_hull.cwiseMax(hull);
+      calm = ok ? calm + 1 : 0;
+      if (calm >= 10) {
+        tube.converged = true;
+        break;
+      }
+    }
+  }
+  tube.cache = std::make_shared<detail::TubeCache>();
+  return tube;
+}
+
+}  // namespace switchyard::reach

@@ -1,0 +1,363 @@
+// analyse_pair: R^ij over R_i × R_j and the product decision. docs/reach.md, "R^ij".
+#include <switchyard/reach/pair_analysis.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "consistency_detail.hpp"
+#include "internal.hpp"
+#include "pair_table.hpp"
+
+namespace switchyard::reach {
+namespace {
+
+using detail::kInf;
+using detail::LinearRows;
+using detail::PairTable;
+
+// Upper bound of max over [lo, hi] of c·x + d·|x| (d >= 0), inside RoundUpward.
+double term_max(double c, double d, double lo, double hi) {
+  auto at = [&](double x) -> double {
+    if (std::isinf(x)) {
+      const double coef = (x > 0 ? c : -c) + d;
+      if (coef > 0) return kInf;
+      if (coef < 0) return -kInf;
+      return 0.0;
+    }
+    return c * x + d * std::abs(x);
+  };
+  return std::max(at(lo), at(hi));
+}
+
+struct RefBox {
+  Eigen::VectorXd lo_i, hi_i, lo_j, hi_j;
+};
+
+bool box_row_holds(const LinearRows& L, Eigen::Index row, const RefBox& b) {
+  const double* c = L.coef.data() + row * L.coef.cols();
+  const Eigen::Index mi = L.mi, mj = L.mj;
+  double s = 0.0;
+  for (Eigen::Index l = 0; l < mi; ++l) s += term_max(c[l], c[mi + l], b.lo_i(l), b.hi_i(l));
+  for (Eigen::Index l = 0; l < mj; ++l) s += term_max(c[2 * mi + l], c[2 * mi + mj + l], b.lo_j(l), b.hi_j(l));
+  if (std::isnan(s)) return false;
+  const double r = L.rhs(row);
+  return L.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
+}
+
+struct BoxScan {
+  bool entered = false;
+  std::size_t entry_sample = 0;
+  std::size_t first_possible = 0;
+};
+
+// Like scan_point, for a whole box (inside RoundUpward).
+BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
+  BoxScan bs;
+  const std::size_t K = t.samples;
+  std::size_t checked_x = 0;
+  for (std::size_t s = 0; s < K; ++s) {
+    if (t.times[s] > horizon) break;
+    const std::size_t need = std::max<std::size_t>(s, 1);
+    if (need > K - 1) break;
+    bool xfail = false;
+    while (checked_x < need) {
+      for (Eigen::Index q = 0; q < t.n_x; ++q)
+        if (!box_row_holds(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q, b)) {
+          xfail = true;
+          break;
+        }
+      if (xfail) break;
+      ++checked_x;
+    }
+    if (xfail) break;
+    if (!t.time_ok[s]) continue;
+    bool all = true;
+    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
+      all = box_row_holds(t.in, static_cast<Eigen::Index>(s) * t.n_in + q, b);
+    if (all) {
+      bs.entered = true;
+      bs.entry_sample = s;
+      break;
+    }
+  }
+  if (bs.entered) {
+    bs.first_possible = bs.entry_sample;
+    for (std::size_t seg = 0; seg < bs.entry_sample; ++seg) {
+      bool disjoint = false;
+      for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q)
+        disjoint = box_row_holds(t.out, static_cast<Eigen::Index>(seg) * t.n_out + q, b);
+      if (!disjoint) {
+        bs.first_possible = seg;
+        break;
+      }
+    }
+  }
+  return bs;
+}
+
+RefBox ref_box(const Box& bi, const Box& bj) { return {bi.lower(), bi.upper(), bj.lower(), bj.upper()}; }
+
+// Shrinks an open reference box to a closed one strictly inside (a tiny relative margin), so
+// boxes we report as consistent contain only admissible references.
+Box closed_inside(const Box& b) {
+  if (b.boundary() == Boundary::Closed) return b;
+  Eigen::VectorXd lo = b.lower(), hi = b.upper();
+  for (Eigen::Index l = 0; l < lo.size(); ++l) {
+    if (std::isfinite(lo(l))) lo(l) = std::nextafter(lo(l), kInf);
+    if (std::isfinite(hi(l))) hi(l) = std::nextafter(hi(l), -kInf);
+  }
+  return Box(lo, hi);
+}
+
+std::string box_str(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  std::string s;
+  for (Eigen::Index l = 0; l < lo.size(); ++l) s += fmt::format("{}[{:.6g}, {:.6g}]", l ? " x " : "", lo(l), hi(l));
+  return s;
+}
+
+std::string vec_str(const Eigen::VectorXd& v) {
+  return fmt::format("({})", fmt::join(v.data(), v.data() + v.size(), ", "));
+}
+
+}  // namespace
+
+BoxCheck check_product_box(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, const Box& from_box,
+                           const Box& to_box, double horizon) {
+  detail::check_pair_inputs(from, to, tube, "check_product_box");
+  if (from_box.dim() != from.reference_dim() || to_box.dim() != to.reference_dim())
+    throw std::invalid_argument("check_product_box: box dimensions must match the reference dimensions");
+  const auto table = detail::pair_table(from, to, tube);
+  BoxCheck bc;
+  if (table->structural_fail || table->unsupported) return bc;
+  RoundUpward up;
+  const BoxScan bs = scan_box(*table, ref_box(from_box, to_box), horizon);
+  if (bs.entered) {
+    bc.consistent = true;
+    bc.entry_upper = table->times[bs.entry_sample];
+    bc.entry_lower = table->times[bs.first_possible];
+  }
+  return bc;
+}
+
+PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
+                          const PairOptions& options) {
+  detail::check_pair_inputs(from, to, tube, "analyse_pair");
+  if (options.grid_points < 2) throw std::invalid_argument("analyse_pair: grid_points must be >= 2");
+  if (!(options.unbounded_cap > 0)) throw std::invalid_argument("analyse_pair: unbounded_cap must be > 0");
+  const auto table_ptr = detail::pair_table(from, to, tube);
+  const PairTable& T = *table_ptr;
+  PairAnalysis pa;
+  if (T.structural_fail) {
+    pa.verdict = Consistency::NotConsistent;
+    pa.shape = ProductShape::Empty;
+    pa.reason = fmt::format("R^ij is empty (structural): {}", T.structural_reason);
+    return pa;
+  }
+  if (T.unsupported) {
+    pa.reason = T.unsupported_reason;
+    return pa;
+  }
+  const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
+  const Box Ri = closed_inside(from.references), Rj = closed_inside(to.references);
+  const double horizon = options.horizon;
+  // 1. The whole product R_i × R_j.
+  {
+    RoundUpward up;
+    const BoxScan bs = scan_box(T, ref_box(Ri, Rj), horizon);
+    if (bs.entered) {
+      pa.verdict = Consistency::Consistent;
+      pa.shape = ProductShape::Product;
+      pa.from_refs = from.references;
+      pa.to_refs = to.references;
+      pa.entry_upper = T.times[bs.entry_sample];
+      pa.entry_lower = T.times[bs.first_possible];
+      pa.reason = fmt::format(
+          "R^ij = R_{0} x R_{1}: the whole product box lies in the polytope of t* = {2:.4g} s (exact box test)",
+          from.name, to.name, pa.entry_upper);
+      return pa;
+    }
+  }
+  // 1b. Every pair inconsistent: the equilibrium argument over the whole product box.
+  if (auto why = detail::equilibrium_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper())) {
+    pa.verdict = Consistency::NotConsistent;
+    pa.shape = ProductShape::Empty;
+    pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, *why);
+    return pa;
+  }
+  // 2. A grid of reference pairs (unbounded coordinates capped) to find consistent pairs.
+  const Eigen::Index dims = mi + mj;
+  Eigen::VectorXd glo(dims), ghi(dims);
+  glo << Ri.lower(), Rj.lower();
+  ghi << Ri.upper(), Rj.upper();
+  for (Eigen::Index l = 0; l < dims; ++l) {
+    glo(l) = std::max(glo(l), -options.unbounded_cap);
+    ghi(l) = std::min(ghi(l), options.unbounded_cap);
+    if (glo(l) > ghi(l)) glo(l) = ghi(l);
+  }
+  int N = options.grid_points;
+  while (std::pow(static_cast<double>(N), static_cast<double>(dims)) > 2.0e5 && N > 2) --N;
+  std::size_t total = 1;
+  for (Eigen::Index l = 0; l < dims; ++l) total *= static_cast<std::size_t>(N);
+  std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked
+  std::vector<std::size_t> good_entry;
+  Eigen::VectorXd p(dims);
+  {
+    RoundUpward up;
+    for (std::size_t idx = 0; idx < total; ++idx) {
+      std::size_t rem = idx;
+      for (Eigen::Index l = 0; l < dims; ++l) {
+        const auto q = static_cast<double>(rem % static_cast<std::size_t>(N));
+        rem /= static_cast<std::size_t>(N);
+        p(l) = glo(l) + (ghi(l) - glo(l)) * q / static_cast<double>(N - 1);
+        p(l) = std::clamp(p(l), glo(l), ghi(l));
+      }
+      // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped.
+      const Eigen::VectorXd pi = p.head(mi), pj = p.tail(mj);
+      bool hopeless;
+      {
+        // (interval arithmetic with its own rounding control)
+        ScopedRounding<FE_TONEAREST> near;
+        hopeless = detail::equilibrium_witness_box(from, to, tube, T, pi, pi, pj, pj).has_value();
+      }
+      if (hopeless) continue;
+      const auto ps = detail::scan_point(T, p.data(), p.data() + mi, horizon);
+      if (ps.entered) {
+        good.push_back(p);
+        good_entry.push_back(ps.entry_sample);
+      }
+    }
+  }
+  if (good.empty()) {
+    pa.verdict = Consistency::Unknown;
+    pa.shape = ProductShape::Empty;
+    pa.reason = fmt::format("no reference pair of a {}-point grid over R_{} x R_{} was proven consistent", total,
+                            from.name, to.name);
+    return pa;
+  }
+  pa.verdict = Consistency::Consistent;
+  // 3. Candidate product: the hull of the consistent grid pairs, grown face by face.
+  auto split = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    return RefBox{lo.head(mi), hi.head(mi), lo.tail(mj), hi.tail(mj)};
+  };
+  Eigen::VectorXd hlo = good[0], hhi = good[0];
+  for (const auto& g : good) {
+    hlo = hlo.cwiseMin(g);
+    hhi = hhi.cwiseMax(g);
+  }
+  Eigen::VectorXd full_lo(dims), full_hi(dims);
+  full_lo << Ri.lower(), Rj.lower();
+  full_hi << Ri.upper(), Rj.upper();
+  auto box_ok = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    RoundUpward up;
+    return scan_box(T, split(lo, hi), horizon).entered;
+  };
+  // Grows each face outward by bisection (towards the reference box, or to infinity when the
+  // capped grid touched an unbounded side), keeping the box proven consistent.
+  auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+    for (int round = 0; round < 2; ++round)
+      for (Eigen::Index l = 0; l < dims; ++l)
+        for (int side = 0; side < 2; ++side) {
+          double& v = side ? hi(l) : lo(l);
+          const double limit = side ? full_hi(l) : full_lo(l);
+          if (v == limit) continue;
+          const double keep = v;
+          if (std::isinf(limit)) {
+            v = limit;
+            if (box_ok(lo, hi)) continue;
+            v = keep;
+          }
+          double good_v = keep;
+          double bad_v = std::isinf(limit) ? keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap : limit;
+          v = bad_v;
+          if (box_ok(lo, hi)) {
+            continue;  // the whole way is fine
+          }
+          for (int it = 0; it < 40; ++it) {
+            const double mid = 0.5 * (good_v + bad_v);
+            v = mid;
+            if (box_ok(lo, hi)) good_v = mid; else bad_v = mid;
+          }
+          v = good_v;
+        }
+  };
+  bool hull_ok = box_ok(hlo, hhi);
+  if (hull_ok) {
+    grow(hlo, hhi);
+    RoundUpward up;
+    const BoxScan bs = scan_box(T, split(hlo, hhi), horizon);
+    pa.shape = ProductShape::Product;
+    pa.from_refs = Box(hlo.head(mi), hhi.head(mi));
+    pa.to_refs = Box(hlo.tail(mj), hhi.tail(mj));
+    pa.entry_upper = T.times[bs.entry_sample];
+    pa.entry_lower = T.times[bs.first_possible];
+    pa.reason = fmt::format(
+        "R^ij = {} x {} (up to the approximation): this product is proven consistent (exact box test at t* = {:.4g} "
+        "s), contains every consistent pair of a {}-point grid, and each face was pushed out until it failed",
+        box_str(hlo.head(mi), hhi.head(mi)), box_str(hlo.tail(mj), hhi.tail(mj)), pa.entry_upper, total);
+    return pa;
+  }
+  // 4. NotProduct: (a,b), (c,d) consistent and (a,d) provably not.
+  std::vector<std::size_t> cand;
+  for (Eigen::Index l = 0; l < dims; ++l) {
+    std::size_t amin = 0, amax = 0;
+    for (std::size_t q = 0; q < good.size(); ++q) {
+      if (good[q](l) < good[amin](l)) amin = q;
+      if (good[q](l) > good[amax](l)) amax = q;
+    }
+    cand.push_back(amin);
+    cand.push_back(amax);
+  }
+  std::mt19937_64 rng(12345);
+  for (int q = 0; q < 24 && !good.empty(); ++q) cand.push_back(std::uniform_int_distribution<std::size_t>(0, good.size() - 1)(rng));
+  std::sort(cand.begin(), cand.end());
+  cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  for (std::size_t x : cand)
+    for (std::size_t y : cand) {
+      if (x == y) continue;
+      const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
+      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, true);
+      if (r.verdict == Consistency::NotConsistent) {
+        pa.shape = ProductShape::NotProduct;
+        pa.witness = r.witness;
+        pa.reason = fmt::format(
+            "R^ij is not a product: ({0}, {1}) and ({2}, {3}) are proven consistent but ({0}, {3}) is not: {4}",
+            vec_str(a), vec_str(good[x].tail(mj)), vec_str(good[y].head(mi)), vec_str(d), r.reason);
+        break;
+      }
+    }
+  if (pa.shape != ProductShape::NotProduct) {
+    pa.shape = ProductShape::Unknown;
+    pa.reason = fmt::format(
+        "{} of {} grid pairs are proven consistent, but neither a product box containing them nor a NotProduct witness "
+        "was found",
+        good.size(), total);
+  }
+  // 5. Optionally, a product box inside R^ij, grown from the consistent grid pair closest to the
+  //    centroid of the consistent pairs.
+  if (options.largest_product_when_not_product) {
+    Eigen::VectorXd centroid = Eigen::VectorXd::Zero(dims);
+    for (const auto& g : good) centroid += g;
+    centroid /= static_cast<double>(good.size());
+    std::size_t best = 0;
+    for (std::size_t q = 0; q < good.size(); ++q)
+      if ((good[q] - centroid).squaredNorm() < (good[best] - centroid).squaredNorm()) best = q;
+    Eigen::VectorXd lo = good[best], hi = good[best];
+    grow(lo, hi);
+    RoundUpward up;
+    const BoxScan bs = scan_box(T, split(lo, hi), horizon);
+    if (bs.entered) {
+      pa.largest_product = std::make_pair(Box(lo.head(mi), hi.head(mi)), Box(lo.tail(mj), hi.tail(mj)));
+      pa.entry_upper = T.times[bs.entry_sample];
+      pa.entry_lower = T.times[bs.first_possible];
+      pa.reason += fmt::format("; a product inside R^ij (beyond the paper): {} x {}", box_str(lo.head(mi), hi.head(mi)),
+                               box_str(lo.tail(mj), hi.tail(mj)));
+    }
+  }
+  return pa;
+}
+
+}  // namespace switchyard::reach

@@ -1,0 +1,379 @@
+#include "pair_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include <switchyard/sets.hpp>
+
+#include "internal.hpp"
+
+namespace switchyard::reach::detail {
+namespace {
+
+// A content fingerprint of a mode (the cache key): everything the table depends on.
+void mix(std::uint64_t& h, std::uint64_t v) {
+  h ^= v + 0x9E3779B97F4A7C15ULL + (h << 6) + (h >> 2);
+}
+void mix_d(std::uint64_t& h, double d) {
+  std::uint64_t v;
+  static_assert(sizeof(v) == sizeof(d));
+  std::memcpy(&v, &d, sizeof(v));
+  mix(h, v);
+}
+void mix_m(std::uint64_t& h, const Eigen::MatrixXd& M) {
+  mix(h, static_cast<std::uint64_t>(M.rows()));
+  mix(h, static_cast<std::uint64_t>(M.cols()));
+  for (Eigen::Index i = 0; i < M.size(); ++i) mix_d(h, M.data()[i]);
+}
+void mix_set(std::uint64_t& h, const ProductSet& s) {
+  mix(h, static_cast<std::uint64_t>(s.dim()));
+  for (const auto& e : s.blocks()) {
+    for (auto c : e.coords) mix(h, static_cast<std::uint64_t>(c));
+    mix(h, e.set.index());
+    std::visit(
+        [&](const auto& b) {
+          using T = std::decay_t<decltype(b)>;
+          if constexpr (std::is_same_v<T, Box>) {
+            mix_m(h, b.lower());
+            mix_m(h, b.upper());
+            mix(h, static_cast<std::uint64_t>(b.boundary()));
+          } else if constexpr (std::is_same_v<T, Ball>) {
+            mix_m(h, b.center());
+            mix_d(h, b.radius());
+            mix(h, static_cast<std::uint64_t>(b.boundary()));
+          } else if constexpr (std::is_same_v<T, Zonotope>) {
+            mix_m(h, b.center());
+            mix_m(h, b.generators());
+          } else {
+            mix_m(h, b.A());
+            mix_m(h, b.b());
+            mix(h, static_cast<std::uint64_t>(b.boundary()));
+          }
+        },
+        e.set);
+  }
+}
+std::string fingerprint(const SetpointMode& m) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (char c : m.name) mix(h, static_cast<std::uint64_t>(static_cast<unsigned char>(c)));
+  for (auto c : m.tracked) mix(h, static_cast<std::uint64_t>(c));
+  mix_m(h, m.equilibrium_offset);
+  mix_m(h, m.equilibrium_map);
+  mix_m(h, m.initial_shift);
+  mix_set(h, m.initial_base);
+  mix_set(h, m.constraints);
+  return fmt::format("{}#{:016x}", m.name, h);
+}
+
+// Upper bound of |v|ᵀ|M| (as a vector over M's columns).
+Eigen::VectorXd abs_t_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {
+  RoundUpward up;
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(M.cols());
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i) r(j) += std::abs(M(i, j)) * std::abs(v(i));
+  return r;
+}
+
+struct RowBuilder {
+  Eigen::Index mi, mj;
+  std::vector<double> coef;
+  std::vector<double> rhs;
+  std::vector<char> strict;
+  // upper(α r_i + d_i |r_i| + β r_j + d_j |r_j|) <= rhs
+  void add(const Eigen::VectorXd& alpha, const Eigen::VectorXd& di, const Eigen::VectorXd& beta,
+           const Eigen::VectorXd& dj, double r, bool s) {
+    for (Eigen::Index l = 0; l < mi; ++l) coef.push_back(alpha(l));
+    for (Eigen::Index l = 0; l < mi; ++l) coef.push_back(di(l));
+    for (Eigen::Index l = 0; l < mj; ++l) coef.push_back(beta.size() ? beta(l) : 0.0);
+    for (Eigen::Index l = 0; l < mj; ++l) coef.push_back(dj.size() ? dj(l) : 0.0);
+    rhs.push_back(r);
+    strict.push_back(s ? 1 : 0);
+  }
+  LinearRows finish() {
+    LinearRows L;
+    L.mi = mi;
+    L.mj = mj;
+    const Eigen::Index w = 2 * mi + 2 * mj;
+    const auto n = static_cast<Eigen::Index>(rhs.size());
+    L.coef = Eigen::Map<RowMatrix>(coef.data(), n, w);
+    L.rhs = Eigen::Map<Eigen::VectorXd>(rhs.data(), n);
+    L.strict = strict;
+    return L;
+  }
+};
+
+std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
+  auto T = std::make_shared<PairTable>();
+  const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
+  T->mi = mi;
+  T->mj = mj;
+  T->times = tube.times;
+  T->samples = tube.times.size();
+  TargetRows tr = target_rows(from, to.initial_base, to.initial_shift, fmt::format("S_{}", to.name), true, 32);
+  if (tr.structural_fail) {
+    T->structural_fail = true;
+    T->structural_reason = tr.structural_reason;
+    return T;
+  }
+  if (tr.unsupported) {
+    T->unsupported = true;
+    T->unsupported_reason = tr.unsupported_reason;
+    return T;
+  }
+  // Balls tested per time need the tube's map to vanish on their coordinates.
+  bool balls_ok = true;
+  for (const auto& b : tr.balls)
+    for (auto p : b.pos) {
+      if (tube.E.row(p).cwiseAbs().maxCoeff() != 0.0) balls_ok = false;
+      if (tube.S.size() && tube.S.cwiseAbs().maxCoeff() != 0.0)
+        for (const auto& P : tube.phi)
+          if ((P.mid.row(p).cwiseAbs() + P.rad.row(p)).maxCoeff() != 0.0) {
+            balls_ok = false;
+            break;
+          }
+    }
+  if (!balls_ok) tr = target_rows(from, to.initial_base, to.initial_shift, fmt::format("S_{}", to.name), false, 32);
+  T->target_approximation =
+      "inner: boxes and polytopes as given (open rows strict), 2-D balls -> inscribed 32-gon (apothem x0.9952), "
+      "other balls -> inscribed cube; balls not moving with r tested per time by a sufficient zonotope-in-ball test";
+  const Eigen::MatrixXd no_shift(from.state_dim(), 0);
+  TargetRows xr = target_rows(from, from.constraints, no_shift, fmt::format("X_{}", from.name), false, 32);
+  for (std::size_t q = 0; q < tr.outer.size(); ++q) {
+    T->out_a.push_back(tr.outer[q].a);
+    T->out_ar.push_back(tr.outer[q].ar);
+    T->out_b.push_back(tr.outer[q].b);
+  }
+  // Fast equilibrium witness: x*_T(r_i) = offset_T + E_T r_i, linear in r_i.
+  if (tube.zero_disturbance_admissible) {
+    T->eq_fast = true;
+    const TargetRows base = target_rows(from, from.initial_base, from.initial_shift, "S_i", false, 32);
+    RowBuilder eqi{mi, mj, {}, {}, {}}, eqo{mi, mj, {}, {}, {}};
+    const Eigen::VectorXd zj = Eigen::VectorXd::Zero(mj);
+    // a·(offset + E r_i) + ar·r_i <= b  (inner rows of S_i: all hold => inside)
+    for (const auto& r : base.inner) {
+      const Eigen::VectorXd alpha = tube.E.transpose() * r.a + r.ar;
+      const Eigen::VectorXd t1 = abs_t_mul(tube.E, r.a);
+      Eigen::VectorXd di;
+      double rhs;
+      {
+        RoundUpward up;
+        di = t1 * gamma_n(r.a.size() + 2) + r.ar.cwiseAbs() * gamma_n(8);
+        double ao = 0.0;  // upper bound of a·offset
+        for (Eigen::Index q = 0; q < r.a.size(); ++q) ao += r.a(q) * tube.offset(q);
+        rhs = -((ao - r.b) + std::abs(r.b) * kUnitMargin());
+      }
+      eqi.add(alpha, di, zj, zj, rhs, r.strict);
+    }
+    // lower(a·(offset + E r_i) + ar·r_j) > b  <=>  upper(−a·E r_i − ar·r_j) < a·offset − b
+    for (const auto& r : tr.outer) {
+      const Eigen::VectorXd alpha = tube.E.transpose() * r.a;
+      const Eigen::VectorXd t1 = abs_t_mul(tube.E, r.a);
+      Eigen::VectorXd di, dj;
+      double rhs;
+      {
+        RoundUpward up;
+        di = t1 * gamma_n(r.a.size() + 1);
+        dj = mj > 0 ? (r.ar.cwiseAbs() * gamma_n(8)).eval() : zj;
+        double ao = 0.0;  // upper bound of −(a·offset)
+        for (Eigen::Index q = 0; q < r.a.size(); ++q) ao += (-r.a(q)) * tube.offset(q);
+        rhs = -(ao + r.b + std::abs(r.b) * kUnitMargin());
+      }
+      eqo.add(-alpha, di, mj > 0 ? (-r.ar).eval() : zj, dj, rhs, true);
+    }
+    T->eq_in = eqi.finish();
+    T->eq_out = eqo.finish();
+  }
+  const std::size_t K = tube.size();
+  RowBuilder in{mi, mj, {}, {}, {}}, xs{mi, mj, {}, {}, {}}, outs{mi, mj, {}, {}, {}};
+  const Eigen::VectorXd zi = Eigen::VectorXd::Zero(mi), zj = Eigen::VectorXd::Zero(mj);
+  T->n_in = static_cast<Eigen::Index>(tr.inner.size());
+  T->n_x = static_cast<Eigen::Index>(xr.inner.size());
+  T->n_out = static_cast<Eigen::Index>(tr.outer.size());
+  T->time_ok.assign(K, 1);
+  auto lin_terms = [&](const MatrixEnclosure& M, const Eigen::VectorXd& a, Eigen::VectorXd& alpha, Eigen::VectorXd& di) {
+    alpha = M.mid.transpose() * a;
+    const Eigen::VectorXd t1 = abs_t_mul(M.rad, a);
+    const Eigen::VectorXd t2 = abs_t_mul(M.mid, a);
+    RoundUpward up;
+    di = t1 + t2 * gamma_n(a.size() + 1);
+  };
+  auto dj_of = [&](const Eigen::VectorXd& ar) -> Eigen::VectorXd {
+    if (mj == 0 || ar.size() == 0) return zj;
+    RoundUpward up;
+    return (ar.cwiseAbs() * gamma_n(8)).eval();
+  };
+  Eigen::VectorXd alpha, di;
+  for (std::size_t s = 0; s < K; ++s) {
+    const Zonotope Z = tube.point_set(s);
+    const MatrixEnclosure M = tube.point_map(s);
+    for (const auto& r : tr.inner) {
+      const double sup = support_upper(Z, r.a);
+      lin_terms(M, r.a, alpha, di);
+      double rhs;
+      {
+        RoundUpward up;
+        rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
+      }
+      in.add(alpha, di, r.ar, dj_of(r.ar), rhs, r.strict);
+    }
+    for (const auto& b : tr.balls) {
+      const auto d = static_cast<Eigen::Index>(b.pos.size());
+      Eigen::VectorXd c(d);
+      Eigen::MatrixXd G(d, Z.num_generators());
+      for (Eigen::Index l = 0; l < d; ++l) {
+        c(l) = Z.center()(b.pos[static_cast<std::size_t>(l)]);
+        G.row(l) = Z.generators().row(b.pos[static_cast<std::size_t>(l)]);
+      }
+      // Sufficient test sup ||z - center|| < radius: the smaller of the triangle inequality and
+      // the norm of the interval hull's farthest corner (upward rounding throughout).
+      double tri = 0.0, corner = 0.0;
+      {
+        RoundUpward up;
+        Eigen::VectorXd off(d);
+        for (Eigen::Index l = 0; l < d; ++l) off(l) = std::max(c(l) - b.center(l), b.center(l) - c(l));
+        double cn = 0.0;
+        for (Eigen::Index l = 0; l < d; ++l) cn += off(l) * off(l);
+        tri = std::sqrt(cn);
+        Eigen::VectorXd hull = off;
+        for (Eigen::Index j = 0; j < G.cols(); ++j) {
+          double gn = 0.0;
+          for (Eigen::Index l = 0; l < d; ++l) {
+            gn += G(l, j) * G(l, j);
+            hull(l) += std::abs(G(l, j));
+          }
+          tri += std::sqrt(gn);
+        }
+        double hn = 0.0;
+        for (Eigen::Index l = 0; l < d; ++l) hn += hull(l) * hull(l);
+        corner = std::sqrt(hn);
+      }
+      const double bound = std::min(tri, corner);
+      if (!(b.strict ? bound < b.radius : bound <= b.radius)) T->time_ok[s] = 0;
+    }
+    if (s + 1 < K) {
+      const Zonotope Zs = tube.segment_set(s);
+      const MatrixEnclosure Ms = tube.segment_map(s);
+      for (const auto& r : xr.inner) {
+        const double sup = support_upper(Zs, r.a);
+        lin_terms(Ms, r.a, alpha, di);
+        double rhs;
+        {
+          RoundUpward up;
+          rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
+        }
+        xs.add(alpha, di, zj, zj, rhs, r.strict);
+      }
+      for (const auto& r : tr.outer) {
+        const double low = -support_upper(Zs, (-r.a).eval());  // a lower bound of min over Zs of a·x
+        lin_terms(Ms, r.a, alpha, di);
+        double rhs;
+        {
+          RoundUpward up;
+          rhs = -((r.b - low) + std::abs(r.b) * kUnitMargin());
+        }
+        const Eigen::VectorXd nar = mj > 0 ? (-r.ar).eval() : zj;
+        outs.add(-alpha, di, nar, dj_of(r.ar), rhs, true);
+      }
+    }
+  }
+  T->in = in.finish();
+  T->x = xs.finish();
+  T->out = outs.finish();
+  return T;
+}
+
+}  // namespace
+
+bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj) {
+  const double* c = rows.coef.data() + row * rows.coef.cols();
+  const Eigen::Index mi = rows.mi, mj = rows.mj;
+  double s = 0.0;
+  for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * ri[l] + c[mi + l] * std::abs(ri[l]);
+  for (Eigen::Index l = 0; l < mj; ++l) s += c[2 * mi + l] * rj[l] + c[2 * mi + mj + l] * std::abs(rj[l]);
+  const double r = rows.rhs(row);
+  return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
+}
+
+PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon) {
+  PointScan ps;
+  const std::size_t K = t.samples;
+  auto x_ok = [&](std::size_t seg) {
+    for (Eigen::Index q = 0; q < t.n_x; ++q)
+      if (!row_holds(t.x, static_cast<Eigen::Index>(seg) * t.n_x + q, ri, rj)) return false;
+    return true;
+  };
+  std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
+  for (std::size_t s = 0; s < K; ++s) {
+    if (t.times[s] > horizon) {
+      ps.horizon_reached = true;
+      break;
+    }
+    const std::size_t need = std::max<std::size_t>(s, 1);  // segments [0, need) must be in X_i
+    if (need > K - 1) {
+      ps.horizon_reached = true;
+      break;
+    }
+    bool xfail = false;
+    while (checked_x < need) {
+      if (!x_ok(checked_x)) {
+        xfail = true;
+        break;
+      }
+      ++checked_x;
+    }
+    if (xfail) {
+      ps.x_failed = true;
+      ps.x_fail_segment = checked_x;
+      break;
+    }
+    if (!t.time_ok[s]) continue;
+    bool all = true;
+    const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
+    for (Eigen::Index q = 0; q < t.n_in; ++q)
+      if (!row_holds(t.in, base + q, ri, rj)) {
+        all = false;
+        break;
+      }
+    if (all) {
+      ps.entered = true;
+      ps.entry_sample = s;
+      break;
+    }
+  }
+  if (!ps.x_failed && !ps.entered && !ps.horizon_reached) ps.horizon_reached = true;
+  // First segment not proven disjoint from the closure of S_j.
+  const std::size_t last = ps.entered ? ps.entry_sample : K - 1;
+  ps.first_possible = last;
+  for (std::size_t seg = 0; seg + 1 < K && seg < last; ++seg) {
+    bool disjoint = false;
+    const Eigen::Index base = static_cast<Eigen::Index>(seg) * t.n_out;
+    for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q) disjoint = row_holds(t.out, base + q, ri, rj);
+    if (!disjoint) {
+      ps.first_possible = seg;
+      break;
+    }
+  }
+  return ps;
+}
+
+std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
+  if (!tube.cache) throw std::invalid_argument("consistency: the tube was not computed by mode_tube");
+  const std::string key = fingerprint(from) + "|" + fingerprint(to);
+  {
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    auto it = tube.cache->tables.find(key);
+    if (it != tube.cache->tables.end()) return it->second;
+  }
+  auto table = build(from, to, tube);
+  std::lock_guard<std::mutex> lock(tube.cache->mutex);
+  auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
+  (void)inserted;
+  return it->second;
+}
+
+}  // namespace switchyard::reach::detail

@@ -1,0 +1,87 @@
+#pragma once
+// Per-pair precomputation: the consistency condition of (from, to) as linear inequalities in
+// (r_i, r_j) at every sample time (docs/reach.md, "From containment to linear inequalities").
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/setpoint_mode.hpp>
+
+namespace switchyard::reach::detail {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// A block of linear conditions, one row each:
+///   upper( α·r_i + d_i·|r_i| + β·r_j + d_j·|r_j| )  <=  rhs   (< when strict)
+/// with coefficients laid out as [α (mi) | d_i (mi) | β (mj) | d_j (mj)] (d ≥ 0), evaluated
+/// with upward rounding, so a row that holds in floating point holds in exact arithmetic.
+struct LinearRows {
+  Eigen::Index mi = 0, mj = 0;
+  RowMatrix coef;
+  Eigen::VectorXd rhs;
+  std::vector<char> strict;
+  Eigen::Index rows() const { return rhs.size(); }
+};
+
+struct PairTable {
+  Eigen::Index mi = 0, mj = 0;
+  std::size_t samples = 0;  // K + 1
+  std::vector<double> times;
+  // Entry at sample k: all rows [k * n_in, (k+1) * n_in) hold and time_ok[k].
+  Eigen::Index n_in = 0;
+  LinearRows in;
+  std::vector<char> time_ok;
+  // X_i on segment k: all rows [k * n_x, (k+1) * n_x) hold.
+  Eigen::Index n_x = 0;
+  LinearRows x;
+  // Disjoint from the closure of S_j on segment k: some row [k * n_out, ...) holds.
+  Eigen::Index n_out = 0;
+  LinearRows out;
+  bool structural_fail = false;
+  std::string structural_reason;
+  bool unsupported = false;
+  std::string unsupported_reason;
+  std::string target_approximation;
+  // Fast equilibrium witness (docs/reach.md, "Verdicts"), valid when eq_fast (w = 0 admissible):
+  // NotConsistent when every row of eq_in and some row of eq_out hold (upward evaluation).
+  bool eq_fast = false;
+  LinearRows eq_in;   // all hold => x*(r_i) ∈ S_i(r_i) (inner rows of S_i at the equilibrium)
+  LinearRows eq_out;
+  // Outer rows of S_j at one point (for witnesses): a·x_T + ar·r_j <= b, over from's tracked coords.
+  std::vector<Eigen::VectorXd> out_a, out_ar;
+  std::vector<double> out_b;
+};
+
+struct TubeCache {
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<const PairTable>> tables;
+};
+
+/// Builds (or fetches from the tube's cache) the table of (from, to). Thread-safe.
+std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube);
+
+/// Evaluates one row with upward rounding; r_i, r_j as raw pointers (sizes mi, mj).
+bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj);
+
+/// The result of the fast per-point scan.
+struct PointScan {
+  bool entered = false;        // found t* = times[entry_sample]
+  std::size_t entry_sample = 0;
+  std::size_t first_possible = 0;  // first segment not proven disjoint from S_j
+  bool x_failed = false;           // X_i could not be shown on segment x_fail_segment
+  std::size_t x_fail_segment = 0;
+  bool horizon_reached = false;
+};
+
+/// Scans the table for one pair (r_i, r_j) up to the given horizon (seconds). Must be called
+/// with the rounding mode upward (RoundUpward guard), for speed in sweeps.
+PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon);
+
+}  // namespace switchyard::reach::detail
