@@ -1,0 +1,14 @@
+# The `switchyard` command line (docs/graph.md lists the subcommands and exit codes).
+add_executable(switchyard main.cpp)
+target_link_libraries(switchyard PRIVATE switchyard::graph CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb
+  switchyard_flags)
+# `switchyard paper` needs the helicopter example library; the CLI builds without it.
+if(TARGET switchyard_helicopter)
+  target_link_libraries(switchyard PRIVATE switchyard_helicopter)
+  target_compile_definitions(switchyard PRIVATE SWITCHYARD_HAVE_HELICOPTER=1)
+endif()
+if(TARGET switchyard_figures)
+  target_link_libraries(switchyard PRIVATE switchyard_figures)
+  target_compile_definitions(switchyard PRIVATE SWITCHYARD_HAVE_FIGURES=1)
+endif()
+install(TARGETS switchyard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

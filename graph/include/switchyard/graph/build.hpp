@@ -1,0 +1,44 @@
+#pragma once
+// The whole of Algorithm 1 on a mode library: N tubes, N² pairwise analyses, then the graph.
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include <switchyard/graph/consistent_graph.hpp>
+#include <switchyard/graph/library.hpp>
+#include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/pair_analysis.hpp>
+
+namespace switchyard::graph {
+
+struct BuildOptions {
+  reach::TubeOptions tube;
+  reach::PairOptions pair;
+  GraphOptions graph;
+  /// Called from worker threads with (pairs done, pairs total) now and then; may be empty.
+  std::function<void(std::size_t, std::size_t)> progress;
+
+  /// The settings a library file carries ([analysis]).
+  static BuildOptions from(const AnalysisSettings& settings);
+};
+
+/// Wall-clock seconds of each stage.
+struct BuildTimings {
+  double tubes = 0;
+  double pairs = 0;
+  double graph = 0;
+};
+
+struct BuiltGraph {
+  ConsistentGraph graph;
+  std::vector<reach::PairAnalysis> pairs;  ///< N x N, row-major: pairs[i * N + j] is R^ij
+  BuildTimings timings;
+};
+
+/// mode_tube for every mode (in parallel, oneTBB), analyse_pair for every ordered pair (in
+/// parallel; pairs share the tube of their source mode), then consistent_graph.
+BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options);
+inline BuiltGraph build_graph(const ModeLibrary& library) { return build_graph(library, BuildOptions::from(library.analysis)); }
+
+}  // namespace switchyard::graph

@@ -1,0 +1,24 @@
+#pragma once
+// Machine-readable results: JSON for scripts (docs/graph.md lists the fields), DOT for Graphviz.
+
+#include <string>
+
+#include <switchyard/graph/consistent_graph.hpp>
+#include <switchyard/graph/plan.hpp>
+
+namespace switchyard::graph {
+
+/// {"modes", "transitions", "rejected", "submodes", "links", "summary"}. Unbounded box bounds are
+/// null (a null lower bound is -inf, a null upper bound +inf).
+std::string graph_json(const ConsistentGraph& graph);
+
+/// {"task", "cost", "found", "sequence", "submodes", "references", "switches", "time_bound"} when
+/// found; {"task", "cost", "found": false, "status", "reason", "blocking"} otherwise.
+std::string plan_json(const ConsistentGraph& graph, const PlanRequest& request, const PlanResult& result);
+
+/// A digraph with one cluster per mode holding its submodes; solid edges are switches
+/// (labelled with t*), dashed edges submode links. Modes without submodes appear as a single
+/// grey node so that every mode is drawn.
+std::string graph_dot(const ConsistentGraph& graph);
+
+}  // namespace switchyard::graph

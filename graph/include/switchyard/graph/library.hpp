@@ -1,0 +1,79 @@
+#pragma once
+// Mode libraries: a set of control modes over one state space, read from and written to the
+// TOML format of docs/mode-library-format.md.
+
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/setpoint_mode.hpp>
+
+namespace switchyard::graph {
+
+/// Numerical settings of the analysis that a library file may carry (table [analysis]);
+/// the command line can override each.
+struct AnalysisSettings {
+  reach::TubeOptions tube;                                       ///< step, horizon, max_order
+  double pair_horizon = std::numeric_limits<double>::infinity();  ///< reach::PairOptions::horizon
+  /// Beyond the paper: a non-product R^ij contributes the largest product box reach finds
+  /// inside it as its own pair of submodes (transitions marked origin = product-cover).
+  bool product_cover = false;
+};
+
+/// A collection of control modes Q = {q_1, ..., q_N} over one state space R^n.
+/// Invariants after load_library (and required by save_library): at least one mode, mode names
+/// unique and made of [A-Za-z0-9_], every mode passes reach::validate, all modes have the same
+/// state names.
+struct ModeLibrary {
+  std::string name;         ///< optional, for reports
+  std::string description;  ///< optional
+  std::vector<std::string> states;  ///< n state coordinate names
+  std::vector<reach::SetpointMode> modes;
+  AnalysisSettings analysis;
+
+  std::vector<std::string> mode_names() const;
+  /// Index of the mode with this name; std::invalid_argument listing the names otherwise.
+  std::size_t index_of(std::string_view mode_name) const;
+};
+
+/// A malformed library file. what() is `file:line:column: field: what was expected`.
+class LoadError : public std::invalid_argument {
+ public:
+  LoadError(std::string file, long line, long column, std::string field, std::string expected);
+  const std::string& file() const { return file_; }
+  long line() const { return line_; }
+  long column() const { return column_; }
+  const std::string& field() const { return field_; }
+  const std::string& expected() const { return expected_; }
+
+ private:
+  std::string file_;
+  long line_;
+  long column_;
+  std::string field_;
+  std::string expected_;
+};
+
+/// Reads and validates a library file. Throws LoadError (also when the file cannot be read:
+/// line and column are then 0).
+ModeLibrary load_library(const std::filesystem::path& path);
+/// The same from text; `source_name` stands for the file name in messages.
+ModeLibrary load_library_from_string(std::string_view toml_text, std::string_view source_name = "<string>");
+
+/// The library in the TOML format, every field explicit, loadable by load_library (round trip:
+/// same modes, bit for bit). Throws std::invalid_argument when the library breaks an invariant
+/// above (e.g. a mode fails reach::validate, a block type not allowed in constraints).
+std::string library_to_toml(const ModeLibrary& library);
+/// Writes library_to_toml to `path` through a temporary file in the same folder, renamed over
+/// `path` on success: a reader never sees a partial file. Throws std::invalid_argument or
+/// std::runtime_error (I/O).
+void save_library(const ModeLibrary& library, const std::filesystem::path& path);
+
+/// Writes `content` to `path` atomically (temporary file + rename). "-" means standard output.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace switchyard::graph

@@ -1,0 +1,49 @@
+#include <switchyard/graph/build.hpp>
+
+#include <atomic>
+#include <chrono>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace switchyard::graph {
+
+BuildOptions BuildOptions::from(const AnalysisSettings& settings) {
+  BuildOptions o;
+  o.tube = settings.tube;
+  o.pair.horizon = settings.pair_horizon;
+  o.pair.largest_product_when_not_product = settings.product_cover;
+  o.graph.product_cover = settings.product_cover;
+  return o;
+}
+
+BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const std::size_t n = library.modes.size();
+  BuiltGraph out;
+
+  auto t0 = clock::now();
+  std::vector<reach::ModeTube> tubes(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { tubes[i] = reach::mode_tube(library.modes[i], options.tube); });
+  auto t1 = clock::now();
+
+  out.pairs.resize(n * n);
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n * n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const std::size_t i = k / n, j = k % n;
+      out.pairs[k] = reach::analyse_pair(library.modes[i], library.modes[j], tubes[i], options.pair);
+    }
+    const std::size_t now = done.fetch_add(r.size()) + r.size();
+    if (options.progress) options.progress(now, n * n);
+  });
+  auto t2 = clock::now();
+
+  out.graph = consistent_graph(library.mode_names(), out.pairs, options.graph);
+  auto t3 = clock::now();
+  auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  out.timings = {secs(t0, t1), secs(t1, t2), secs(t2, t3)};
+  return out;
+}
+
+}  // namespace switchyard::graph

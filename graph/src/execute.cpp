@@ -1,0 +1,101 @@
+#include <switchyard/graph/execute.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include <switchyard/sets/containment.hpp>
+
+namespace switchyard::graph {
+
+Eigen::VectorXd sample_initial_state(const reach::SetpointMode& m, const Eigen::VectorXd& r, std::mt19937_64* rng) {
+  Eigen::VectorXd x = m.equilibrium(r);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const auto& e : m.initial_base.blocks()) {
+    const auto d = static_cast<Eigen::Index>(e.coords.size());
+    Eigen::VectorXd p(d);
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, switchyard::Box>) {
+            for (Eigen::Index i = 0; i < d; ++i) {
+              double lo = s.lower()(i), hi = s.upper()(i);
+              if (!std::isfinite(lo)) lo = std::isfinite(hi) ? hi - 1.0 : -1.0;
+              if (!std::isfinite(hi)) hi = lo + 2.0;
+              const double c = (lo + hi) / 2, h = (hi - lo) / 2 * 0.98;
+              p(i) = c + (rng ? u(*rng) * h : 0.0);
+            }
+          } else if constexpr (std::is_same_v<T, switchyard::Ball>) {
+            Eigen::VectorXd dir = Eigen::VectorXd::Zero(d);
+            if (rng) {
+              do {
+                for (Eigen::Index i = 0; i < d; ++i) dir(i) = u(*rng);
+              } while (dir.norm() > 1.0);
+            }
+            p = s.center() + 0.98 * s.radius() * dir;
+          } else if constexpr (std::is_same_v<T, switchyard::Zonotope>) {
+            Eigen::VectorXd xi = Eigen::VectorXd::Zero(s.num_generators());
+            if (rng) {
+              for (Eigen::Index i = 0; i < xi.size(); ++i) xi(i) = 0.98 * u(*rng);
+            }
+            p = s.center() + s.generators() * xi;
+          } else {
+            throw std::invalid_argument("sample_initial_state: H-polytope blocks are not sampled");
+          }
+        },
+        e.set);
+    for (Eigen::Index i = 0; i < d; ++i) x(e.coords[static_cast<std::size_t>(i)]) = p(i);
+  }
+  const Eigen::VectorXd shifted = x + m.initial_shift * r;
+  for (const auto& e : m.initial_base.blocks()) {
+    for (auto c : e.coords) x(c) = shifted(c);
+  }
+  return x;
+}
+
+
+bool in_initial_set(const reach::SetpointMode& mode, const Eigen::VectorXd& r, const Eigen::VectorXd& x) {
+  const Eigen::VectorXd base_point = x - mode.initial_shift * r;
+  return switchyard::contains(mode.initial_base, base_point).verdict == Verdict::Contained;
+}
+
+bool in_constraints(const reach::SetpointMode& mode, const Eigen::VectorXd& x) {
+  return switchyard::contains(mode.constraints, x).verdict != Verdict::NotContained;
+}
+
+std::vector<reach::Stage> plan_stages(const ModeLibrary& lib, const Plan& plan, const ExecuteOptions& options) {
+  std::vector<reach::Stage> stages;
+  for (std::size_t k = 0; k < plan.steps.size(); ++k) {
+    const PlanStep& step = plan.steps[k];
+    if (step.mode >= lib.modes.size()) throw std::invalid_argument("plan_stages: plan does not belong to this library");
+    const reach::SetpointMode* mode = &lib.modes[step.mode];
+    std::function<Eigen::VectorXd(double)> w;
+    if (options.disturbance) {
+      auto d = options.disturbance;
+      w = [d, k](double t) { return d(k, t); };
+    }
+    reach::Stage s;
+    s.mode = mode->name;
+    s.timed_field = reach::error_dynamics_field(mode->dynamics.A, mode->dynamics.B, mode->tracked, mode->equilibrium(step.reference),
+                                                w, options.free_rate);
+    s.constraint = [mode](const Eigen::VectorXd& x) { return in_constraints(*mode, x); };
+    if (k + 1 < plan.steps.size()) {
+      const reach::SetpointMode* next = &lib.modes[plan.steps[k + 1].mode];
+      const Eigen::VectorXd rn = plan.steps[k + 1].reference;
+      s.enter_next = [next, rn](const Eigen::VectorXd& x) { return in_initial_set(*next, rn, x); };
+      s.max_duration = plan.switches.at(k).entry_upper + options.slack;
+    }
+    stages.push_back(std::move(s));
+  }
+  return stages;
+}
+
+reach::SimulationResult execute_plan(const ModeLibrary& lib, const Plan& plan, const Eigen::VectorXd& x0,
+                                     const ExecuteOptions& options) {
+  return reach::simulate(plan_stages(lib, plan, options), x0, options.simulation);
+}
+
+}  // namespace switchyard::graph
