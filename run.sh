@@ -7,7 +7,7 @@
 #   ./run.sh long    the long randomized property runs (ctest label `long`)
 #   ./run.sh bench   the benchmark program (Google Benchmark), figures printed
 # Environment: BUILD_DIR (default build), SWITCHYARD_SANITIZE=ON for an ASan/UBSan build,
-# JOBS (default: all cores).
+# JOBS (default: all cores), EXTRA_CMAKE_ARGS (more -D options).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -34,7 +34,7 @@ JOBS=${JOBS:-$(nproc)}
 
 build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} -DSWITCHYARD_WERROR=ON \
-    -DSWITCHYARD_SANITIZE=${SWITCHYARD_SANITIZE:-OFF} >/dev/null
+    -DSWITCHYARD_SANITIZE=${SWITCHYARD_SANITIZE:-OFF} ${EXTRA_CMAKE_ARGS:-} >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 
