@@ -487,7 +487,10 @@ int run(int argc, char** argv) {
 #ifdef SWITCHYARD_PAPER
     const int rc = switchyard::helicopter::run_paper(paper_out);
 #ifdef SWITCHYARD_PAPER_FIGURES
-    if (rc == 0) return switchyard::figures::write_paper_figures(paper_out);
+    // The figures are drawn from the computed data whatever the table says; the exit code
+    // still reports rows that do not match the paper (run_paper's non-zero status).
+    const int figures_rc = switchyard::figures::write_paper_figures(paper_out);
+    return rc != 0 ? rc : figures_rc;
 #endif
     return rc;
 #else

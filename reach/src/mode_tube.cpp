@@ -2,6 +2,7 @@
 #include <switchyard/reach/mode_tube.hpp>
 
 #include <algorithm>
+
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -50,32 +51,63 @@ Eigen::MatrixXd abs_mul_mat(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) 
   return r;
 }
 
-// Girard's reduction in place: at most `budget` columns (budget >= k), the removed generators
-// (smallest ||g||_1 − ||g||_inf) enclosed in their interval hull (k axis generators).
-void reduce_girard(Eigen::MatrixXd& G, Eigen::Index budget, std::vector<double>& score, std::vector<Eigen::Index>& idx) {
-  const Eigen::Index k = G.rows();
-  const Eigen::Index g = G.cols();
-  if (g <= budget) return;
-  const Eigen::Index keep = std::max<Eigen::Index>(budget - k, 0);
-  score.resize(static_cast<std::size_t>(g));
-  idx.resize(static_cast<std::size_t>(g));
-  for (Eigen::Index j = 0; j < g; ++j) {
-    score[static_cast<std::size_t>(j)] = G.col(j).lpNorm<1>() - G.col(j).lpNorm<Eigen::Infinity>();
-    idx[static_cast<std::size_t>(j)] = j;
-  }
-  if (keep > 0)
-    std::nth_element(idx.begin(), idx.begin() + keep - 1, idx.end(), [&](Eigen::Index a, Eigen::Index b) {
-      return score[static_cast<std::size_t>(a)] > score[static_cast<std::size_t>(b)];
-    });
-  Eigen::MatrixXd R(k, keep + k);
-  Eigen::VectorXd box = Eigen::VectorXd::Zero(k);
+/// Inter-sample factors from kSub sub-steps σ = δ/kSub (Φ(jσ) by chained interval products,
+/// exact in real arithmetic), entrywise, upward rounding; each is also capped by the single-step
+/// bound (e^{|A|δ} based) it replaces, so it is never coarser:
+///   Iint ≥ ∫_0^δ |e^{As}| ds   (Σ_j σ |Φ(jσ)| e^{|A|σ}; cap δ(I + F1)),
+///   D    ≥ sup_{τ≤δ} |Φ(τ) − I| (Φ(τ) − I = A Γ(τ): |A| Iint; cap F1),
+///   H    ≥ sup_{τ≤δ} |Φ(τ) − I − (τ/δ)(Φ_δ − I)|; cap F2. For τ = jσ + u, u ∈ [0, σ]:
+///          Φ(τ) − I − (τ/δ)(Φ_δ − I) = X_j + Φ(jσ)(Φ(u) − I) − (u/δ)(Φ_δ − I),
+///          X_j = Φ(jσ) − I − (j/kSub)(Φ_δ − I), so |·| ≤ |X_j| + |Φ(jσ)| F1(σ) + |Φ_δ − I|/kSub.
+/// For a stiff A (|A|δ ≈ 1.8 in the helicopter's attitude loop) e^{|A|δ} − I ≈ 5 while the
+/// true sup |Φ(τ) − I| is a fraction of it.
+struct SegmentFactors {
+  Eigen::MatrixXd Iint, D, H;
+};
+
+SegmentFactors segment_factors(const Eigen::MatrixXd& A, const MatrixEnclosure& phi_delta, const Eigen::MatrixXd& F1,
+                               const Eigen::MatrixXd& F2, double delta) {
+  const Eigen::Index k = A.rows();
+  constexpr int kSub = 16;
+  const double sigma = delta / kSub;  // exact (power of two)
+  const auto [F1s, F2s] = abs_exp_remainders(A, sigma);
+  (void)F2s;
+  const MatrixEnclosure ps = expm_enclosure(A, sigma);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(k, k);
+  MatrixEnclosure P{I, Eigen::MatrixXd::Zero(k, k)};  // Φ(jσ)
+  Eigen::MatrixXd Isum = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd absPdm1;  // ≥ |Φ_δ − I|
   {
     RoundUpward up;
-    for (Eigen::Index q = keep; q < g; ++q) box += G.col(idx[static_cast<std::size_t>(q)]).cwiseAbs();
+    absPdm1 = (phi_delta.mid - I).cwiseAbs() + phi_delta.rad + (phi_delta.mid.cwiseAbs() + I) * kUnitMargin();
   }
-  for (Eigen::Index q = 0; q < keep; ++q) R.col(q) = G.col(idx[static_cast<std::size_t>(q)]);
-  R.rightCols(k) = box.asDiagonal();
-  G = std::move(R);
+  for (int j = 0; j < kSub; ++j) {
+    const double s = static_cast<double>(j) / kSub;  // exact
+    const Eigen::MatrixXd X = P.mid - I - s * (phi_delta.mid - I);
+    MatrixEnclosure Q{P.mid * ps.mid, Eigen::MatrixXd()};  // Φ((j+1)σ) = Φ(jσ) Φ(σ), nearest
+    RoundUpward up;
+    const Eigen::MatrixXd absP = P.mid.cwiseAbs() + P.rad;
+    Isum += (absP + absP * F1s) * sigma;
+    const Eigen::MatrixXd absX = X.cwiseAbs() + P.rad + phi_delta.rad * s +
+                                 (P.mid.cwiseAbs() + phi_delta.mid.cwiseAbs() + 2.0 * I) * (4.0 * kUnitMargin());
+    H = H.cwiseMax(absX + absP * F1s + absPdm1 * (1.0 / kSub));
+    const Eigen::MatrixXd ax = P.mid.cwiseAbs(), ay = ps.mid.cwiseAbs();
+    Q.rad = ax * ps.rad + P.rad * (ay + ps.rad) + (ax * ay) * gamma_n(k);
+    Q.rad.array() += detail::underflow_pad(k);
+    P = std::move(Q);
+  }
+  SegmentFactors f;
+  RoundUpward up;
+  Isum *= 1.0 + 1e-12;
+  const Eigen::MatrixXd capI = (I + F1) * delta * (1.0 + 1e-12);
+  f.Iint = Isum.cwiseMin(capI);
+  Eigen::MatrixXd D = A.cwiseAbs() * f.Iint;
+  D *= 1.0 + 1e-12;
+  f.D = D.cwiseMin(F1);
+  H *= 1.0 + 1e-12;
+  f.H = H.cwiseMin(F2);
+  return f;
 }
 
 struct InputStep {
@@ -86,7 +118,7 @@ struct InputStep {
 };
 
 InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const ExpAndIntegral& ei,
-                          const Eigen::MatrixXd& F1, double delta) {
+                          const Eigen::MatrixXd& F1, const SegmentFactors& sf, double delta) {
   InputStep s;
   const Eigen::Index k = B.rows();
   const Eigen::VectorXd Bc = B * W.center();
@@ -108,13 +140,20 @@ InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const Exp
   const Eigen::VectorXd t1 = abs_mul(ei.gamma.rad, magB);
   const Eigen::VectorXd t2 = abs_mul(absGamma, eB);
   const Eigen::VectorXd t3 = abs_mul(ei.gamma.mid, magB) * gamma_n(k);
-  const Eigen::VectorXd t4 = abs_mul(F1, absBG1 + eB);
-  const Eigen::MatrixXd IpF1 = Eigen::MatrixXd::Identity(k, k) + F1;
-  const Eigen::VectorXd t5 = abs_mul(IpF1, magB);
+  // Time-varying w = c + G β(s): the error against Γ B G β̄ (β̄ the mean of β) is
+  // ∫ (e^{A(δ−s)} − Γ/δ) B G β(s) ds, and |e^{Au} − Γ/δ| ≤ |e^{Au} − I| + |Γ/δ − I| ≤ 2D (and ≤ F1).
+  const Eigen::MatrixXd Fw = [&] {
+    RoundUpward up;
+    return F1.cwiseMin(sf.D * 2.0).eval();
+  }();
+  (void)delta;
+  const Eigen::VectorXd t4 = abs_mul(Fw, absBG1 + eB);
+  // ∫_0^τ e^{A(τ−s)} B w(s) ds, τ ≤ δ: |·| ≤ ∫_0^δ |e^{Au}| du |B w| ≤ Iint |B w| (Iint ≤ δ(I + F1)).
+  const Eigen::VectorXd t5 = abs_mul(sf.Iint, magB);
   {
     RoundUpward up;
     s.box = t1 + t2 + t3 + t4 * delta;
-    s.seg = t5 * delta * (1.0 + 4.0 * gamma_n(k));
+    s.seg = t5 * (1.0 + 4.0 * gamma_n(k));
     s.box.array() += detail::underflow_pad(k);
   }
   return s;
@@ -332,14 +371,12 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   tube.y0_center = y0c;
   tube.y0_generators = Y0G;
   tube.initial_approximation = approx.empty() ? std::string("exact (boxes/zonotopes)") : fmt::format("{}", fmt::join(approx, "; "));
-  const Eigen::Index g0 = Y0G.cols();
-  Eigen::Index budget_v = static_cast<Eigen::Index>(opt.max_order) * k - g0 - k;
-  budget_v = std::max(budget_v, k);
 
   // --- matrices -------------------------------------------------------------------------------
   const Eigen::MatrixXd& A = mode.dynamics.A;
   const ExpAndIntegral ei = expm_and_integral(A, delta);
   const auto [F1, F2] = abs_exp_remainders(A, delta);
+  const SegmentFactors sf = segment_factors(A, ei.phi, F1, F2, delta);
   const Eigen::MatrixXd absPhiStep = [&] {
     RoundUpward up;
     return (ei.phi.mid.cwiseAbs() + ei.phi.rad).eval();
@@ -363,7 +400,7 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       }
       W = to_zonotope(Box(lo, hi));
     }
-    return steps.emplace(key, make_input_step(B, W, ei, F1, delta)).first->second;
+    return steps.emplace(key, make_input_step(B, W, ei, F1, sf, delta)).first->second;
   };
   for (const auto& piece : pieces) {
     const auto r = contains(piece.set, Eigen::VectorXd::Zero(piece.set.dim()));
@@ -401,14 +438,16 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   const double h0 = abs_hull(y0c, Y0G).maxCoeff();
   const double s0 = tube.S.size() ? tube.S.cwiseAbs().maxCoeff() : 0.0;
   int calm = 0;
-  std::vector<double> score;
-  std::vector<Eigen::Index> idx;
   Eigen::VectorXd prev_hull = Eigen::VectorXd::Zero(k);
   // Workspace (no allocation inside the loop except the stored sets).
-  const Eigen::MatrixXd absPhiMid = ei.phi.mid.cwiseAbs();
-  const Eigen::Index pmax = pieces.empty() ? 0 : B.cols();
-  Eigen::MatrixXd work(k, budget_v + pmax + k);
-  Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k), sum_abs(k);
+  Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k);
+  struct Run {
+    std::size_t a, b;
+    const InputStep* in;
+  };
+  std::vector<Run> runs;
+  std::vector<Eigen::MatrixXd> s_mid{Eigen::MatrixXd::Zero(k, k)}, s_rad{Eigen::MatrixXd::Zero(k, k)},
+      c_abs{Eigen::MatrixXd::Zero(k, k)};
   tube.phi.reserve(std::min<std::size_t>(K_max + 1, 1000000));
   tube.v_center.reserve(tube.phi.capacity());
   tube.v_generators.reserve(tube.phi.capacity());
@@ -441,40 +480,66 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       while (q1 + 1 < pieces.size() && pieces[q1].until < t1) ++q1;
       in = &input_for(q0, q1);
     }
-    const Eigen::Index pin = in ? in->G.cols() : 0;
-    const Eigen::Index cols = g + pin + k;
-    auto nG = work.leftCols(cols);
-    nG.leftCols(g).noalias() = ei.phi.mid * vG;
-    nc.noalias() = ei.phi.mid * vc;
-    if (in) {
-      nG.middleCols(g, pin) = in->G;
-      sum_abs = nc.cwiseAbs() + in->c.cwiseAbs();
-      nc += in->c;
-    }
     Eigen::MatrixXd pextra;
     {
       RoundUpward up;
       vabs = vc.cwiseAbs();
       for (Eigen::Index q = 0; q < g; ++q) vabs += vG.col(q).cwiseAbs();
-      box.noalias() = ei.phi.rad * vabs;
-      box.noalias() += (absPhiMid * vabs) * gamma_n(k);
-      vseg.noalias() = F1 * vabs;
-      if (in) {
-        box += in->box + sum_abs * (2.0 * kUnitMargin());
-        vseg += in->seg;
-      }
-      box.array() += detail::underflow_pad(k);
+      vseg.noalias() = sf.D * vabs;  // Φ(τ) V_k ⊆ V_k ⊕ box(sup|Φ(τ) − I| |V_k|)
+      if (in) vseg += in->seg;
       vseg *= (1.0 + 4.0 * gamma_n(k));
-      pextra = (Pk.mid.cwiseAbs() + Pk.rad) * F2 + Pk.rad.cwiseMax(Pk1.rad);
+      pextra = (Pk.mid.cwiseAbs() + Pk.rad) * sf.H + Pk.rad.cwiseMax(Pk1.rad);
     }
-    nG.rightCols(k) = box.asDiagonal();
-    Eigen::MatrixXd stored;
-    if (cols <= budget_v) {
-      stored = nG;
-    } else {
-      stored = nG;
-      reduce_girard(stored, budget_v, score, idx);
+    // V(t_{N+1}) = Σ_{i≤N} Φ((N−i)δ) u_i, u_i ∈ U_i = V_δ(W on step i) ⊆ c + G β ⊕ box, without
+    // wrapping: the steps are grouped in runs [a, b) with the same U (c, G, box). For a run,
+    // Σ_i Φ_{N−i} u_i = (Σ_j Φ_j) c + Σ_j Φ_j (G β_j + e_j), j = N+1−b .. N−a; the first term
+    // with the interval cumulative sums S_n = Σ_{l<n} Φ_l (S_{N+1−a} − S_{N+1−b}), the second
+    // inside box((Σ_j |Φ_j|)(|G| 1 + box)) with the cumulative sums C_n ≥ Σ_{l<n} |Φ_l|. V is
+    // never mapped by Φ again, so nothing is re-boxed per step (the recursion
+    // V_{k+1} = reduce(Φ_δ V_k ⊕ U_k) wraps and grows for the stiff, non-normal helicopter
+    // loops); this is the interval hull of the exact sum up to the rounding slack.
+    {
+      const MatrixEnclosure& PN = tube.phi[step];
+      Eigen::MatrixXd nm = s_mid.back() + PN.mid;
+      Eigen::MatrixXd nr, na;
+      {
+        RoundUpward up;
+        nr = s_rad.back() + PN.rad + nm.cwiseAbs() * kUnitMargin();
+        na = c_abs.back() + (PN.mid.cwiseAbs() + PN.rad);
+      }
+      s_mid.push_back(std::move(nm));
+      s_rad.push_back(std::move(nr));
+      c_abs.push_back(std::move(na));
     }
+    if (in) {
+      if (runs.empty() || runs.back().in != in) runs.push_back({step, step + 1, in});
+      else runs.back().b = step + 1;
+    }
+    const std::size_t N1 = step + 1;
+    nc.setZero();
+    box.setZero();
+    {
+      Eigen::VectorXd csum_abs = Eigen::VectorXd::Zero(k);
+      for (const auto& r : runs) {
+        const std::size_t n1 = N1 - r.a, n2 = N1 - r.b;
+        const Eigen::MatrixXd Mm = s_mid[n1] - s_mid[n2];
+        const Eigen::VectorXd mc = Mm * r.in->c;
+        nc += mc;
+        RoundUpward up;
+        const Eigen::MatrixXd Mr = s_rad[n1] + s_rad[n2] + (s_mid[n1].cwiseAbs() + s_mid[n2].cwiseAbs()) * kUnitMargin();
+        const Eigen::VectorXd cabs = r.in->c.cwiseAbs();
+        const Eigen::VectorXd gabs = abs_hull(Eigen::VectorXd::Zero(k), r.in->G) + r.in->box;
+        // Σ_{l=n2}^{n1−1} |Φ_l| ≤ C_{n1} − C_{n2} + slack for the rounding of the partial sums
+        const double slack = 4.0 * static_cast<double>(n1 + 1) * detail::kUnit + 1e-15;
+        const Eigen::MatrixXd Cd = (c_abs[n1] - c_abs[n2]) + c_abs[n1] * slack;
+        box += Mr * cabs + (Mm.cwiseAbs() * cabs) * gamma_n(k) + Cd * gabs;
+        csum_abs += nc.cwiseAbs() + mc.cwiseAbs();
+      }
+      RoundUpward up;
+      box += csum_abs * (2.0 * kUnitMargin());
+      box.array() += detail::underflow_pad(k);
+    }
+    Eigen::MatrixXd stored = box.asDiagonal();
     tube.phi_seg_extra.push_back(std::move(pextra));
     tube.v_seg_extra.push_back(vseg);
     tube.times.push_back(t1);
