@@ -41,8 +41,8 @@ TEST_CASE("helicopter: every mode has a proven remainder fixed point and satisfi
   CHECK(r.modes[3].mode.name == "descend");
 }
 
-// may_fail: these need reach's tube to bound the disturbance part without wrapping (see the
-// report in docs/helicopter.md, "Status"); they run and print their failures meanwhile.
+// may_fail: six pairs leaving ascend/descend are still Unknown (the tube boxes the 4-D ball
+// S_in; see docs/helicopter.md, "Status"); the case runs and prints what differs.
 TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each absent pair has its reason" * doctest::may_fail()) {
   const auto& r = results();
   REQUIRE(!r.library.modes.empty());
@@ -74,9 +74,7 @@ TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each 
   CHECK(t12->to_refs.upper()(1) == 3.0);
 }
 
-// may_fail: these need reach's tube to bound the disturbance part without wrapping (see the
-// report in docs/helicopter.md, "Status"); they run and print their failures meanwhile.
-TEST_CASE("helicopter: the takeoff plan is q1 -> q2 -> q3 and accepts the paper's references" * doctest::may_fail()) {
+TEST_CASE("helicopter: the takeoff plan is q1 -> q2 -> q3 and accepts the paper's references") {
   const auto& r = results();
   REQUIRE(r.plan.plan.has_value());
   const auto& p = *r.plan.plan;
@@ -89,9 +87,7 @@ TEST_CASE("helicopter: the takeoff plan is q1 -> q2 -> q3 and accepts the paper'
   CHECK(r.paper_references_accepted);
 }
 
-// may_fail: these need reach's tube to bound the disturbance part without wrapping (see the
-// report in docs/helicopter.md, "Status"); they run and print their failures meanwhile.
-TEST_CASE("helicopter: Section 5 on the nonlinear plant reaches ascend with no constraint violation" * doctest::may_fail()) {
+TEST_CASE("helicopter: Section 5 on the nonlinear plant reaches ascend with no constraint violation") {
   const auto& r = results();
   REQUIRE(!r.library.modes.empty());
   INFO(r.run_first_entry.result.message);
