@@ -26,9 +26,9 @@ find_package(fmt REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_package(TBB REQUIRED)
-if(SWITCHYARD_BUILD_APPS OR SWITCHYARD_BUILD_TESTS)
-  find_package(tomlplusplus REQUIRED)
-  find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus REQUIRED)        # graph: mode library files
+find_package(nlohmann_json 3.10 REQUIRED)  # graph: JSON export
+if(SWITCHYARD_BUILD_APPS)
   find_package(CLI11 REQUIRED)
 endif()
 if(SWITCHYARD_BUILD_RENDER)

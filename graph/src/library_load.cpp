@@ -547,8 +547,94 @@ class Reader {
 
 }  // namespace
 
+namespace {
+
+bool bare_key_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+}
+
+/// toml++ 3.3 asserts (undefined behaviour under NDEBUG) on a table header whose first key
+/// character is neither a bare-key character nor a quote, e.g. `[$a]` (found by the fuzz
+/// target). Such a header is a syntax error: report it before the parser sees it (and
+/// non-ASCII characters outside strings and comments, see below). The scan
+/// skips strings and comments and only looks at '[' that start a line outside any value.
+void check_table_headers(std::string_view t, const std::string& file) {
+  std::size_t i = 0, line = 1, col = 1;
+  int depth = 0;
+  bool line_start = true;
+  auto advance = [&](std::size_t k) {
+    for (std::size_t e = std::min(i + k, t.size()); i < e; ++i) {
+      if (t[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+  };
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == '\n') {
+      advance(1);
+      line_start = true;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') {
+      advance(1);
+      continue;
+    }
+    if (c == '#') {
+      while (i < t.size() && t[i] != '\n') advance(1);
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool multi = t.substr(i, 3) == std::string(3, c);
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      advance(close.size());
+      while (i < t.size() && t.substr(i, close.size()) != close) {
+        if (!multi && t[i] == '\n') break;
+        advance(c == '"' && t[i] == '\\' ? 2 : 1);
+      }
+      advance(close.size());
+      line_start = false;
+      continue;
+    }
+    if (c == '[' && line_start && depth == 0) {
+      const std::size_t l = line, k = col;
+      advance(t.substr(i, 2) == "[[" ? 2 : 1);
+      while (i < t.size() && (t[i] == ' ' || t[i] == '\t')) advance(1);
+      if (i >= t.size() || !(bare_key_char(t[i]) || t[i] == '"' || t[i] == '\'')) {
+        throw LoadError(file, static_cast<long>(l), static_cast<long>(k), "syntax",
+                        "expected valid TOML: a table header [name] or [[name]] starting with a bare key (A-Za-z0-9_-) or a quoted key");
+      }
+      while (i < t.size() && t[i] != ']' && t[i] != '\n') {
+        if (static_cast<unsigned char>(t[i]) >= 0x80) {
+          throw LoadError(file, static_cast<long>(line), static_cast<long>(col), "syntax",
+                          "expected valid TOML: non-ASCII characters are only allowed inside string values and comments");
+        }
+        advance(1);
+      }
+      line_start = false;
+      continue;
+    }
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      // toml++ 3.3 also reaches an unreachable branch classifying some non-ASCII characters
+      // as whitespace (found by the fuzz target); outside strings and comments TOML allows none.
+      throw LoadError(file, static_cast<long>(line), static_cast<long>(col), "syntax",
+                      "expected valid TOML: non-ASCII characters are only allowed inside string values and comments");
+    }
+    if (c == '[' || c == '{') ++depth;
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+    line_start = false;
+    advance(1);
+  }
+}
+
+}  // namespace
+
 ModeLibrary load_library_from_string(std::string_view toml_text, std::string_view source_name) {
   const std::string file(source_name);
+  check_table_headers(toml_text, file);
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);

@@ -157,7 +157,7 @@ TEST_CASE("every file of the bad-input corpus fails with its message, naming fil
       CHECK_FALSE(err.field().empty());
     }
   }
-  CHECK(count >= 25);
+  CHECK(count >= 30);
 }
 
 TEST_CASE("LoadError fields") {
@@ -172,4 +172,17 @@ TEST_CASE("LoadError fields") {
     CHECK(std::string(e.what()) == "x.toml:4:8: mode[0].name: expected a string, found an integer");
   }
   CHECK_THROWS_AS(load_library("/nonexistent/lib.toml"), LoadError);
+}
+
+TEST_CASE("inputs found by the fuzz target load or fail with a LoadError") {
+  std::size_t count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(source_dir / "graph/fuzz/regressions")) {
+    ++count;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    CAPTURE(e.path());
+    CHECK_THROWS_AS((void)load_library_from_string(text.str(), "regression.toml"), LoadError);
+  }
+  CHECK(count >= 3);
 }
