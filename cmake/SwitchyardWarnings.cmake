@@ -12,6 +12,27 @@ if(SWITCHYARD_SANITIZE)
   target_link_options(switchyard_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+add_custom_target(switchyard_header_checks)
+
+# switchyard_header_check(target): every public header under ./include compiles on its own
+# (one generated translation unit per header, built by the target switchyard_header_checks).
+function(switchyard_header_check target)
+  file(GLOB_RECURSE hdrs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
+  set(srcs)
+  foreach(h IN LISTS hdrs)
+    string(MAKE_C_IDENTIFIER ${h} id)
+    set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${h}>\n#include <${h}>\n")
+    list(APPEND srcs ${src})
+  endforeach()
+  if(srcs)
+    add_library(${target}_header_check OBJECT EXCLUDE_FROM_ALL ${srcs})
+    target_link_libraries(${target}_header_check PRIVATE ${target} switchyard_flags)
+    add_dependencies(switchyard_header_checks ${target}_header_check)
+  endif()
+endfunction()
+
 # switchyard_module(name SOURCES a.cpp b.cpp PUBLIC_DEPS x y PRIVATE_DEPS z)
 # Creates the library target switchyard_<name>, alias switchyard::<name>, with public headers
 # under <name>/include, installed and exported as switchyard::<name>.
@@ -38,22 +59,5 @@ function(switchyard_module name)
   install(TARGETS switchyard_${name} EXPORT switchyardTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  # Every public header compiles on its own: one generated translation unit per header.
-  file(GLOB_RECURSE hdrs RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/include CONFIGURE_DEPENDS
-    ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
-  set(selfcheck_srcs)
-  foreach(h IN LISTS hdrs)
-    string(MAKE_C_IDENTIFIER ${h} id)
-    set(src ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cpp)
-    file(CONFIGURE OUTPUT ${src} CONTENT "#include <${h}>\n#include <${h}>\n")
-    list(APPEND selfcheck_srcs ${src})
-  endforeach()
-  if(selfcheck_srcs)
-    add_library(switchyard_${name}_header_check OBJECT EXCLUDE_FROM_ALL ${selfcheck_srcs})
-    target_link_libraries(switchyard_${name}_header_check PRIVATE switchyard_${name} switchyard_flags)
-    if(TARGET switchyard_header_checks)
-      add_dependencies(switchyard_header_checks switchyard_${name}_header_check)
-    endif()
-  endif()
+  switchyard_header_check(switchyard_${name})
 endfunction()
-add_custom_target(switchyard_header_checks)
