@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "helpers.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -12,12 +14,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-VectorXd vec(std::initializer_list<double> v) {
-  VectorXd r(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) r(i++) = x;
-  return r;
-}
+using sets_test::vec;
 }  // namespace
 
 TEST_CASE("outer and inner zonotopes of a disc: k = 2 gives the circumscribed / inscribed squares") {

@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "helpers.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -12,14 +14,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-VectorXd vec(std::initializer_list<double> v) {
-  VectorXd r(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) r(i++) = x;
-  return r;
-}
-// Z = (1, 2) + [[1, 0, 1], [0, 2, 1]] xi : the hexagon used by several tests.
-Zonotope hexagon() { return Zonotope(vec({1, 2}), (MatrixXd(2, 3) << 1, 0, 1, 0, 2, 1).finished()); }
+using sets_test::vec;
+using sets_test::hexagon;
 }  // namespace
 
 TEST_CASE("minkowski_sum of zonotopes concatenates generators and adds centers") {

@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "helpers.hpp"
+
 #include <limits>
 
 using namespace switchyard;
@@ -11,14 +13,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-VectorXd vec(std::initializer_list<double> v) {
-  VectorXd r(static_cast<Eigen::Index>(v.size()));
-  Eigen::Index i = 0;
-  for (double x : v) r(i++) = x;
-  return r;
-}
-// Hexagon with vertices (-1,-1), (1,-1), (3,1), (3,5), (1,5), (-1,3).
-Zonotope hexagon() { return Zonotope(vec({1, 2}), (MatrixXd(2, 3) << 1, 0, 1, 0, 2, 1).finished()); }
+using sets_test::vec;
+using sets_test::hexagon;
 }  // namespace
 
 TEST_CASE("point in the hexagon, by facets") {
