@@ -139,6 +139,12 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
     res.reason = table.unsupported_reason;
     return res;
   }
+  if (initial_inside(from, to, ri, ri, rj, rj)) {
+    res.verdict = Consistency::Consistent;
+    res.reason = fmt::format("S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0}: every state has entered at t* = 0",
+                             from.name, to.name);
+    return res;
+  }
   PointScan ps;
   {
     RoundUpward up;
@@ -152,6 +158,10 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
         "the tube of S_{0}(r_{0}) lies inside an inner approximation of S_{1}(r_{1}) at t* = {2:.4g} s and inside "
         "X_{0} on [0, t*]; no state can enter before {3:.4g} s",
         from.name, to.name, res.entry_upper, res.entry_lower);
+    if (table.split) {
+      res.reason += "; " + table.split_note;
+      res.inside_at_t_star = false;
+    }
     return res;
   }
   if (want_witness) {
@@ -160,6 +170,14 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
       res.verdict = Consistency::NotConsistent;
       res.reason = *why;
       res.witness = w;
+      return res;
+    }
+    // The tube only fails X_i from the segment where it first fails: scan from there on.
+    const std::size_t from_sample = ps.x_failed ? ps.x_fail_segment : 0;
+    if (auto ew = exit_witness_box(from, to, tube, table, ri, ri, rj, rj, from_sample, kExitScanSamples)) {
+      res.verdict = Consistency::NotConsistent;
+      res.reason = ew->reason;
+      res.witness = ew->x0;
       return res;
     }
   }

@@ -16,6 +16,32 @@ std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, con
                                                    const ModeTube& tube, const PairTable& table,
                                                    const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi,
                                                    const Eigen::VectorXd& rj_lo, const Eigen::VectorXd& rj_hi);
+/// S_i(r_i) ⊆ X_i and S_i(r_i) ⊆ S_j(r_j) for every r_i, r_j of the boxes, proven from the
+/// coordinate ranges of S_i (balls over the same coordinates compared as balls). False when
+/// it cannot be shown (not a proof of the contrary).
+bool initial_inside(const SetpointMode& from, const SetpointMode& to, const Eigen::VectorXd& ri_lo,
+                    const Eigen::VectorXd& ri_hi, const Eigen::VectorXd& rj_lo, const Eigen::VectorXd& rj_hi);
+/// When S_i(r_i) ⊆ X_i and S_i(r_i) \ S_j(r_j) lies, for every r_i, r_j of the boxes, in the
+/// part of S_i beyond one fixed bound of one Box block of S_j (the other blocks containing
+/// S_i): that part, as a base set (closed box). The states of S_i ∩ S_j have entered at t = 0,
+/// so a tube from this part decides the pair. `note` says what was done.
+std::optional<ProductSet> outside_part(const SetpointMode& from, const SetpointMode& to, const Eigen::VectorXd& ri_lo,
+                                       const Eigen::VectorXd& ri_hi, const Eigen::VectorXd& rj_lo,
+                                       const Eigen::VectorXd& rj_hi, std::string& note);
+/// A NotConsistent proof for every (r_i, r_j) of the boxes: one base point y (the initial
+/// state y + shift r_i), whose trajectory with w ≡ 0 (admissible) is outside X_i at a sample
+/// t_k in [first_sample, first_sample + max_samples] and outside the closure of S_j on every
+/// segment of [0, t_k]. Must be called in round-to-nearest mode (interval arithmetic).
+inline constexpr std::size_t kExitScanSamples = 4000;  ///< samples scanned for an exit witness
+struct ExitWitness {
+  std::string reason;
+  Eigen::VectorXd x0;  ///< the initial state at a representative r_i of the box
+};
+std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
+                                            const PairTable& table, const Eigen::VectorXd& ri_lo,
+                                            const Eigen::VectorXd& ri_hi, const Eigen::VectorXd& rj_lo,
+                                            const Eigen::VectorXd& rj_hi, std::size_t first_sample,
+                                            std::size_t max_samples);
 ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
                          const PairTable& table, const Eigen::VectorXd& ri, const Eigen::VectorXd& rj,
                          double horizon, bool want_witness);

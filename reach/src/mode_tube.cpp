@@ -159,7 +159,136 @@ InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const Exp
   return s;
 }
 
+// Y0: an outer zonotope of base_T − offset_T (tracked coordinates of `mode`), reduced to order
+// max_order / 2; and how it approximates the base set.
+struct InitialZonotope {
+  Eigen::VectorXd center;
+  Eigen::MatrixXd generators;
+  std::string approximation;
+};
+InitialZonotope initial_zonotope(const SetpointMode& mode, const ProductSet& base, const Eigen::VectorXd& offset,
+                                 const TubeOptions& opt) {
+  const Eigen::Index k = static_cast<Eigen::Index>(mode.tracked.size());
+  const auto tp = detail::tracked_position(mode);
+  Eigen::VectorXd c0 = Eigen::VectorXd::Zero(k);
+  std::vector<Eigen::VectorXd> gens;
+  std::vector<std::string> approx;
+  for (const auto& entry : base.blocks()) {
+    const auto& C = entry.coords;
+    const auto d = static_cast<Eigen::Index>(C.size());
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, Box>) {
+            for (Eigen::Index l = 0; l < d; ++l) {
+              const Eigen::Index p = tp[static_cast<std::size_t>(C[static_cast<std::size_t>(l)])];
+              if (p < 0) continue;
+              const double lo = s.lower()(l), hi = s.upper()(l);
+              if (!std::isfinite(lo) || !std::isfinite(hi))
+                throw std::invalid_argument(fmt::format("mode_tube: mode '{}': the initial set is unbounded on {}",
+                                                        mode.name, detail::coord_name(mode, C[static_cast<std::size_t>(l)])));
+              const double mid = lo + 0.5 * (hi - lo);
+              double rad;
+              {
+                RoundUpward up;
+                rad = std::max(hi - mid, mid - lo);
+              }
+              c0(p) = mid;
+              if (rad > 0) {
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(p) = rad;
+                gens.push_back(g);
+              }
+            }
+          } else if constexpr (std::is_same_v<T, Ball>) {
+            std::vector<Eigen::Index> pos;
+            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
+            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
+            const double rho = s.radius();
+            if (d == 2) {
+              const int q = opt.ball_generators;
+              const double len = rho * std::tan(std::numbers::pi / (2.0 * q)) * (1.0 + 1e-9);
+              for (int j = 0; j < q; ++j) {
+                const double th = std::numbers::pi * j / q;
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(pos[0]) = len * std::cos(th);
+                g(pos[1]) = len * std::sin(th);
+                gens.push_back(g);
+              }
+              approx.push_back(fmt::format("2-D ball of radius {} -> regular {}-gon (circumradius x{:.4f})", rho, 2 * q,
+                                           1.0 / std::cos(std::numbers::pi / (2.0 * q))));
+            } else {
+              for (Eigen::Index l = 0; l < d; ++l) {
+                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+                g(pos[static_cast<std::size_t>(l)]) = rho * (1.0 + 1e-12);
+                gens.push_back(g);
+              }
+              approx.push_back(fmt::format("{}-D ball of radius {} -> its bounding box (corners x{:.4f})", d, rho,
+                                           std::sqrt(static_cast<double>(d))));
+            }
+          } else if constexpr (std::is_same_v<T, Zonotope>) {
+            std::vector<Eigen::Index> pos;
+            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
+            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
+            for (Eigen::Index j = 0; j < s.num_generators(); ++j) {
+              Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
+              for (Eigen::Index l = 0; l < d; ++l) g(pos[static_cast<std::size_t>(l)]) = s.generators()(l, j);
+              gens.push_back(g);
+            }
+          } else {
+            throw std::invalid_argument(fmt::format(
+                "mode_tube: mode '{}': HPolytope blocks in the initial set are not supported (use Box, Ball or Zonotope)",
+                mode.name));
+          }
+        },
+        entry.set);
+  }
+  // Subtract the offset; the rounding error goes to an axis box.
+  Eigen::VectorXd y0c = c0 - offset;
+  Eigen::VectorXd err;
+  {
+    RoundUpward up;
+    err = (c0.cwiseAbs() + offset.cwiseAbs()) * kUnitMargin();
+  }
+  Eigen::MatrixXd Y0G(k, static_cast<Eigen::Index>(gens.size()) + k);
+  for (std::size_t j = 0; j < gens.size(); ++j) Y0G.col(static_cast<Eigen::Index>(j)) = gens[j];
+  Y0G.rightCols(k) = err.asDiagonal();
+  {
+    // Drop zero columns.
+    std::vector<Eigen::Index> keep;
+    for (Eigen::Index j = 0; j < Y0G.cols(); ++j)
+      if (Y0G.col(j).cwiseAbs().maxCoeff() > 0) keep.push_back(j);
+    Eigen::MatrixXd T(k, static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t j = 0; j < keep.size(); ++j) T.col(static_cast<Eigen::Index>(j)) = Y0G.col(keep[j]);
+    Y0G = std::move(T);
+  }
+  const double half_order = std::max(1.0, 0.5 * opt.max_order);
+  if (static_cast<double>(Y0G.cols()) > half_order * static_cast<double>(k)) {
+    Zonotope red = reduce_order(Zonotope(y0c, Y0G), half_order);
+    Y0G = red.generators();
+    approx.push_back(fmt::format("initial zonotope reduced to order {}", half_order));
+  }
+  return {std::move(y0c), std::move(Y0G),
+          approx.empty() ? std::string("exact (boxes/zonotopes)") : fmt::format("{}", fmt::join(approx, "; "))};
+
+}
+
 }  // namespace
+
+ModeTube with_initial_base(const ModeTube& tube, const SetpointMode& mode, const ProductSet& base) {
+  if (tube.mode_name != mode.name || tube.k != static_cast<Eigen::Index>(mode.tracked.size()))
+    throw std::invalid_argument(fmt::format("with_initial_base: the tube belongs to '{}', not '{}'", tube.mode_name, mode.name));
+  if (base.dim() != mode.state_dim())
+    throw std::invalid_argument(fmt::format("with_initial_base: mode '{}': the base set has dimension {}, expected {}",
+                                            mode.name, base.dim(), mode.state_dim()));
+  ModeTube t = tube;
+  const InitialZonotope y0 = initial_zonotope(mode, base, tube.offset, tube.options);
+  t.y0_center = y0.center;
+  t.y0_generators = y0.generators;
+  t.initial_approximation = y0.approximation;
+  t.cache = std::make_shared<detail::TubeCache>();
+  return t;
+}
 
 Zonotope ModeTube::point_set(std::size_t sample) const {
   const auto& P = phi.at(sample);
@@ -269,108 +398,15 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     tube.E.row(a) = mode.equilibrium_map.row(c);
     tube.S.row(a) = mode.initial_shift.row(c) - mode.equilibrium_map.row(c);
   }
-  // --- Y0: outer zonotope of base_T, then minus offset_T --------------------------------------
-  Eigen::VectorXd c0 = Eigen::VectorXd::Zero(k);
-  std::vector<Eigen::VectorXd> gens;
-  std::vector<std::string> approx;
-  for (const auto& entry : mode.initial_base.blocks()) {
-    const auto& C = entry.coords;
-    const auto d = static_cast<Eigen::Index>(C.size());
-    std::visit(
-        [&](const auto& s) {
-          using T = std::decay_t<decltype(s)>;
-          if constexpr (std::is_same_v<T, Box>) {
-            for (Eigen::Index l = 0; l < d; ++l) {
-              const Eigen::Index p = tp[static_cast<std::size_t>(C[static_cast<std::size_t>(l)])];
-              if (p < 0) continue;
-              const double lo = s.lower()(l), hi = s.upper()(l);
-              if (!std::isfinite(lo) || !std::isfinite(hi))
-                throw std::invalid_argument(fmt::format("mode_tube: mode '{}': the initial set is unbounded on {}",
-                                                        mode.name, detail::coord_name(mode, C[static_cast<std::size_t>(l)])));
-              const double mid = lo + 0.5 * (hi - lo);
-              double rad;
-              {
-                RoundUpward up;
-                rad = std::max(hi - mid, mid - lo);
-              }
-              c0(p) = mid;
-              if (rad > 0) {
-                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-                g(p) = rad;
-                gens.push_back(g);
-              }
-            }
-          } else if constexpr (std::is_same_v<T, Ball>) {
-            std::vector<Eigen::Index> pos;
-            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
-            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
-            const double rho = s.radius();
-            if (d == 2) {
-              const int q = opt.ball_generators;
-              const double len = rho * std::tan(std::numbers::pi / (2.0 * q)) * (1.0 + 1e-9);
-              for (int j = 0; j < q; ++j) {
-                const double th = std::numbers::pi * j / q;
-                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-                g(pos[0]) = len * std::cos(th);
-                g(pos[1]) = len * std::sin(th);
-                gens.push_back(g);
-              }
-              approx.push_back(fmt::format("2-D ball of radius {} -> regular {}-gon (circumradius x{:.4f})", rho, 2 * q,
-                                           1.0 / std::cos(std::numbers::pi / (2.0 * q))));
-            } else {
-              for (Eigen::Index l = 0; l < d; ++l) {
-                Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-                g(pos[static_cast<std::size_t>(l)]) = rho * (1.0 + 1e-12);
-                gens.push_back(g);
-              }
-              approx.push_back(fmt::format("{}-D ball of radius {} -> its bounding box (corners x{:.4f})", d, rho,
-                                           std::sqrt(static_cast<double>(d))));
-            }
-          } else if constexpr (std::is_same_v<T, Zonotope>) {
-            std::vector<Eigen::Index> pos;
-            for (auto c : C) pos.push_back(tp[static_cast<std::size_t>(c)]);
-            for (Eigen::Index l = 0; l < d; ++l) c0(pos[static_cast<std::size_t>(l)]) = s.center()(l);
-            for (Eigen::Index j = 0; j < s.num_generators(); ++j) {
-              Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-              for (Eigen::Index l = 0; l < d; ++l) g(pos[static_cast<std::size_t>(l)]) = s.generators()(l, j);
-              gens.push_back(g);
-            }
-          } else {
-            throw std::invalid_argument(fmt::format(
-                "mode_tube: mode '{}': HPolytope blocks in the initial set are not supported (use Box, Ball or Zonotope)",
-                mode.name));
-          }
-        },
-        entry.set);
-  }
-  // Subtract the offset; the rounding error goes to an axis box.
-  Eigen::VectorXd y0c = c0 - tube.offset;
-  Eigen::VectorXd err;
   {
-    RoundUpward up;
-    err = (c0.cwiseAbs() + tube.offset.cwiseAbs()) * kUnitMargin();
+    const InitialZonotope y0 = initial_zonotope(mode, mode.initial_base, tube.offset, opt);
+    tube.y0_center = y0.center;
+    tube.y0_generators = y0.generators;
+    tube.initial_approximation = y0.approximation;
   }
-  Eigen::MatrixXd Y0G(k, static_cast<Eigen::Index>(gens.size()) + k);
-  for (std::size_t j = 0; j < gens.size(); ++j) Y0G.col(static_cast<Eigen::Index>(j)) = gens[j];
-  Y0G.rightCols(k) = err.asDiagonal();
-  {
-    // Drop zero columns.
-    std::vector<Eigen::Index> keep;
-    for (Eigen::Index j = 0; j < Y0G.cols(); ++j)
-      if (Y0G.col(j).cwiseAbs().maxCoeff() > 0) keep.push_back(j);
-    Eigen::MatrixXd T(k, static_cast<Eigen::Index>(keep.size()));
-    for (std::size_t j = 0; j < keep.size(); ++j) T.col(static_cast<Eigen::Index>(j)) = Y0G.col(keep[j]);
-    Y0G = std::move(T);
-  }
-  const double half_order = std::max(1.0, 0.5 * opt.max_order);
-  if (static_cast<double>(Y0G.cols()) > half_order * static_cast<double>(k)) {
-    Zonotope red = reduce_order(Zonotope(y0c, Y0G), half_order);
-    Y0G = red.generators();
-    approx.push_back(fmt::format("initial zonotope reduced to order {}", half_order));
-  }
-  tube.y0_center = y0c;
-  tube.y0_generators = Y0G;
-  tube.initial_approximation = approx.empty() ? std::string("exact (boxes/zonotopes)") : fmt::format("{}", fmt::join(approx, "; "));
+  tube.options = opt;
+  const Eigen::VectorXd& y0c = tube.y0_center;
+  const Eigen::MatrixXd& Y0G = tube.y0_generators;
 
   // --- matrices -------------------------------------------------------------------------------
   const Eigen::MatrixXd& A = mode.dynamics.A;

@@ -95,6 +95,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
         break;
       }
     }
+    if (t.split) bs.first_possible = 0;  // the states already in S_j entered at t = 0
   }
   return bs;
 }
@@ -164,6 +165,18 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   const Box Ri = closed_inside(from.references), Rj = closed_inside(to.references);
   const double horizon = options.horizon;
+  // 0. Every state of S_i(r_i) already lies in S_j(r_j) (and in X_i): entered at t* = 0.
+  if (detail::initial_inside(from, to, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper())) {
+    pa.verdict = Consistency::Consistent;
+    pa.shape = ProductShape::Product;
+    pa.from_refs = from.references;
+    pa.to_refs = to.references;
+    pa.entry_lower = pa.entry_upper = 0.0;
+    pa.reason = fmt::format("R^ij = R_{0} x R_{1}: S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0} for every pair, so "
+                            "every state has entered at t* = 0",
+                            from.name, to.name);
+    return pa;
+  }
   // 1. The whole product R_i × R_j.
   {
     RoundUpward up;
@@ -178,6 +191,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       pa.reason = fmt::format(
           "R^ij = R_{0} x R_{1}: the whole product box lies in the polytope of t* = {2:.4g} s (exact box test)",
           from.name, to.name, pa.entry_upper);
+      if (T.split) {
+        pa.reason += "; " + T.split_note;
+        pa.inside_at_t_star = false;
+      }
       return pa;
     }
   }
@@ -186,6 +203,15 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     pa.verdict = Consistency::NotConsistent;
     pa.shape = ProductShape::Empty;
     pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, *why);
+    return pa;
+  }
+  // 1c. Every pair inconsistent: one initial state leaves X_i before it can enter S_j.
+  if (auto ew = detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper(), 0,
+                                         detail::kExitScanSamples)) {
+    pa.verdict = Consistency::NotConsistent;
+    pa.shape = ProductShape::Empty;
+    pa.witness = ew->x0;
+    pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, ew->reason);
     return pa;
   }
   // 2. A grid of reference pairs (unbounded coordinates capped) to find consistent pairs.
@@ -298,6 +324,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         "R^ij = {} x {} (up to the approximation): this product is proven consistent (exact box test at t* = {:.4g} "
         "s), contains every consistent pair of a {}-point grid, and each face was pushed out until it failed",
         box_str(hlo.head(mi), hhi.head(mi)), box_str(hlo.tail(mj), hhi.tail(mj)), pa.entry_upper, total);
+    if (T.split) {
+      pa.reason += "; " + T.split_note;
+      pa.inside_at_t_star = false;
+    }
     return pa;
   }
   // 4. NotProduct: (a,b), (c,d) consistent and (a,d) provably not.

@@ -1,4 +1,5 @@
 #include "pair_table.hpp"
+#include "consistency_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -147,6 +148,11 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     T->out_a.push_back(tr.outer[q].a);
     T->out_ar.push_back(tr.outer[q].ar);
     T->out_b.push_back(tr.outer[q].b);
+  }
+  for (const auto& r : xr.outer) {
+    if (r.ar.size() && r.ar.cwiseAbs().maxCoeff() != 0.0) continue;  // X_i does not move with r
+    T->xout_a.push_back(r.a);
+    T->xout_b.push_back(r.b);
   }
   // Fast equilibrium witness: x*_T(r_i) = offset_T + E_T r_i, linear in r_i.
   if (tube.zero_disturbance_admissible) {
@@ -358,6 +364,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       break;
     }
   }
+  if (t.split) ps.first_possible = 0;  // the states already in S_j entered at t = 0
   return ps;
 }
 
@@ -369,7 +376,17 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     auto it = tube.cache->tables.find(key);
     if (it != tube.cache->tables.end()) return it->second;
   }
-  auto table = build(from, to, tube);
+  // States of S_i already in S_j need no tube: when the rest is one box part, start from it.
+  std::shared_ptr<PairTable> table;
+  std::string note;
+  if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
+                               to.references.upper(), note)) {
+    table = build(from, to, with_initial_base(tube, from, *rest));
+    table->split = true;
+    table->split_note = std::move(note);
+  } else {
+    table = build(from, to, tube);
+  }
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
   (void)inserted;

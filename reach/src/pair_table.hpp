@@ -57,6 +57,12 @@ struct PairTable {
   // Outer rows of S_j at one point (for witnesses): a·x_T + ar·r_j <= b, over from's tracked coords.
   std::vector<Eigen::VectorXd> out_a, out_ar;
   std::vector<double> out_b;
+  // Outer rows of the closure of X_i (fixed): a·x_T <= b; one violated => outside X_i.
+  std::vector<Eigen::VectorXd> xout_a;
+  std::vector<double> xout_b;
+  // Built from the part of S_i outside S_j (outside_part); the rest entered at t = 0.
+  bool split = false;
+  std::string split_note;
 };
 
 struct TubeCache {

@@ -8,14 +8,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstring>
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 namespace switchyard::render {
@@ -61,21 +62,32 @@ void validate(const Figure& fig) {
 /// Cairo numbers some SVG ids with process-wide counters (surfaces, images): renumber them in
 /// order of first appearance so that the bytes do not depend on what was drawn before.
 std::string stable_svg_ids(const std::string& svg) {
-  static const std::regex re(R"((surface|image|source)(\d+))");
-  std::map<std::string, std::map<std::string, int>> ids;
+  // A hand-written scan rather than std::regex: GCC 12 reports a false -Wmaybe-uninitialized
+  // inside <regex> under the sanitizer build, and the pattern is a fixed word plus digits.
+  static constexpr std::array<std::string_view, 3> kWords{"surface", "image", "source"};
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::map<std::string_view, std::map<std::string, int>> ids;
   std::string out;
   out.reserve(svg.size());
-  auto last = svg.cbegin();
-  for (std::sregex_iterator it(svg.begin(), svg.end(), re), end; it != end; ++it) {
-    const std::smatch& m = *it;
-    out.append(last, m[0].first);
-    auto& table = ids[m[1].str()];
-    const auto [pos, inserted] = table.emplace(m[2].str(), static_cast<int>(table.size()) + 1);
-    out += m[1].str();
-    out += std::to_string(pos->second);
-    last = m[0].second;
+  std::size_t i = 0;
+  while (i < svg.size()) {
+    bool replaced = false;
+    for (const std::string_view word : kWords) {
+      if (svg.compare(i, word.size(), word) != 0) continue;
+      std::size_t end = i + word.size();
+      while (end < svg.size() && is_digit(svg[end])) ++end;
+      if (end == i + word.size()) continue;  // the word without a number is left as it is
+      auto& table = ids[word];
+      const std::string number = svg.substr(i + word.size(), end - i - word.size());
+      const auto [pos, inserted] = table.emplace(number, static_cast<int>(table.size()) + 1);
+      out += word;
+      out += std::to_string(pos->second);
+      i = end;
+      replaced = true;
+      break;
+    }
+    if (!replaced) out += svg[i++];
   }
-  out.append(last, svg.cend());
   return out;
 }
 

@@ -41,8 +41,27 @@ TEST_CASE("helicopter: every mode has a proven remainder fixed point and satisfi
   CHECK(r.modes[3].mode.name == "descend");
 }
 
-// may_fail: six pairs leaving ascend/descend are still Unknown (the tube boxes the 4-D ball
-// S_in; see docs/helicopter.md, "Status"); the case runs and prints what differs.
+// Holds whatever the remaining gap: nothing beyond the paper's list is built, and a listed pair
+// that is missing is undecided, never proven inconsistent (that would contradict the paper).
+TEST_CASE("helicopter: every computed transition is one of the paper's; missing ones are Unknown") {
+  const auto& r = results();
+  REQUIRE(!r.library.modes.empty());
+  const auto& g = r.built.graph;
+  std::set<std::pair<int, int>> want;
+  for (const auto& p : paper_transitions()) want.insert(p);
+  for (const auto& t : g.transitions) CHECK(want.count({static_cast<int>(t.from), static_cast<int>(t.to)}) == 1);
+  for (const auto& [i, j] : want) {
+    if (g.transition(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)) != nullptr) continue;
+    const graph::Rejection* rej = g.rejection(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    REQUIRE(rej != nullptr);
+    CAPTURE(i);
+    CAPTURE(j);
+    CHECK(rej->kind == graph::RejectionKind::Unknown);
+  }
+}
+
+// may_fail: (ascend, descend) and (descend, ascend) are still Unknown (see docs/helicopter.md,
+// "Status"); the case runs and prints what differs.
 TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each absent pair has its reason" * doctest::may_fail()) {
   const auto& r = results();
   REQUIRE(!r.library.modes.empty());

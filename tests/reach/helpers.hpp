@@ -113,7 +113,8 @@ inline std::function<Eigen::VectorXd(double)> random_disturbance(const SetpointM
 
 /// Monte Carlo check of a Consistent verdict, with an independent integrator (Odeint):
 /// every sampled state stays in X_i until it first enters S_j(r_j), enters no earlier than
-/// entry_lower, and is inside S_j(r_j) at t* = entry_upper. Returns the number of violations.
+/// entry_lower, and is inside S_j(r_j) at t* = entry_upper (when the verdict set aside the
+/// states already in S_j: only for those that start outside). Returns the number of violations.
 struct Tally {
   int samples = 0;
   int violations = 0;
@@ -128,6 +129,8 @@ inline Tally monte_carlo(const SetpointMode& from, const SetpointMode& to, const
     const Eigen::VectorXd x0 = sample_initial(from, ri, rng);
     if (!in_initial(from, ri, x0)) continue;  // rounding at the boundary: not a sample of S_i
     ++tally.samples;
+    // A verdict that set aside the states already in S_j: those entered at t = 0 (checked).
+    if (!res.inside_at_t_star && in_initial(to, rj, x0)) continue;
     auto field = error_dynamics_field(from.dynamics.A, from.dynamics.B, from.tracked, from.equilibrium(ri),
                                       random_disturbance(from, seed + static_cast<std::uint64_t>(s)));
     auto X = [&](const Eigen::VectorXd& x) { return contains(from.constraints, x).holds(); };

@@ -100,7 +100,8 @@ void monte_carlo_suite(int n) {
   };
   const std::vector<Case> cases = {{0, 1, vec({0, 0}), vec({2, 0})},   {1, 2, vec({2, 0}), vec({3, -1})},
                                    {1, 1, vec({0, 0}), vec({1, 1})},   {2, 3, vec({3, 0}), vec({3, 2})},
-                                   {3, 1, vec({2.5, 1}), vec({0, 0})}, {0, 0, vec({0, 0}), vec({1.5, -1})}};
+                                   {3, 1, vec({2.5, 1}), vec({0, 0})}, {0, 0, vec({0, 0}), vec({1.5, -1})},
+                                   {2, 1, vec({3, -1}), vec({0, 0})},  {2, 2, vec({3, -1}), vec({2.5, -2})}};
   int total = 0, bad = 0;
   for (const auto& c : cases) {
     const auto& from = P.modes[static_cast<std::size_t>(c.i)];

@@ -50,6 +50,7 @@ struct ModeTube {
   std::vector<double> times;
   bool converged = false;  ///< stopped by the convergence rule (not by the horizon)
   std::string initial_approximation;  ///< how S_i was over-approximated (outer, with the error)
+  TubeOptions options;                ///< as computed
 
   // --- the representation (read through the accessors below) -------------------------------
   std::string mode_name;
@@ -91,5 +92,11 @@ struct ModeTube {
 /// horizon > 0, max_order ≥ 2 (std::invalid_argument otherwise). The initial base set must
 /// be bounded on the tracked coordinates, its blocks Box, Ball or Zonotope.
 ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& options = {});
+
+/// The tube of the same mode from another initial base set: Φ and the disturbance part do not
+/// depend on it, only Y0 changes (with the tube's own options); a fresh cache. For a part of
+/// S_i (the states not yet in a target). Preconditions: tube = mode_tube(mode, ...), base
+/// n-dimensional, bounded on the tracked coordinates, blocks Box, Ball or Zonotope.
+ModeTube with_initial_base(const ModeTube& tube, const SetpointMode& mode, const ProductSet& base);
 
 }  // namespace switchyard::reach

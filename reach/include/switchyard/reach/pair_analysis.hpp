@@ -25,10 +25,15 @@ enum class Consistency {
 /// The consistency verdict for one reference pair (r_i, r_j).
 struct ConsistencyResult {
   Consistency verdict = Consistency::Unknown;
-  /// When Consistent: every trajectory from S_i(r_i) is inside S_j(r_j) at t* = entry_upper
-  /// (so each has entered by then), and no trajectory can have entered before entry_lower.
+  /// When Consistent: every trajectory from S_i(r_i) has entered S_j(r_j) by t* = entry_upper
+  /// without leaving X_i before (it is inside at t* itself unless inside_at_t_star is false),
+  /// and no trajectory can have entered before entry_lower.
   double entry_lower = 0.0;
   double entry_upper = 0.0;
+  /// False when the states of S_i(r_i) already inside S_j(r_j) were set aside (they entered at
+  /// t = 0 and may leave S_j again): then only those that start outside S_j are known to be
+  /// inside at t*; every state has still entered by t* (the paper's Pre_i, first entry).
+  bool inside_at_t_star = true;
   std::string reason;                     ///< why, in words, for every verdict
   std::optional<Eigen::VectorXd> witness;  ///< NotConsistent: an initial state that fails
 };
@@ -65,6 +70,7 @@ struct PairAnalysis {
   /// Over the product box (or the largest product): [earliest entry of any state, latest t*].
   double entry_lower = 0.0;
   double entry_upper = 0.0;
+  bool inside_at_t_star = true;  ///< as in ConsistencyResult
   std::string reason;  ///< for rejected pairs: the proof or why undecided; for products: how
   std::optional<Eigen::VectorXd> witness;  ///< a failing initial state where one is known
 };
