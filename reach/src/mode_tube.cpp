@@ -159,15 +159,40 @@ InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const Exp
   return s;
 }
 
-// Y0: an outer zonotope of base_T − offset_T (tracked coordinates of `mode`), reduced to order
-// max_order / 2; and how it approximates the base set.
+// The terms of the reference origin r0: o = offset_T − S r0 (subtracted from base_T to give
+// Y0) and c = offset_T + E_T r0 (the constant of Z), each with an elementwise error radius.
+struct OriginTerms {
+  Eigen::VectorXd y0_sub, y0_sub_err, center, center_err;
+};
+OriginTerms origin_terms(const Eigen::VectorXd& offset, const Eigen::MatrixXd& E, const Eigen::MatrixXd& S,
+                         const Eigen::VectorXd& r0) {
+  OriginTerms o;
+  const Eigen::Index k = offset.size();
+  if (r0.size() == 0 || r0.cwiseAbs().maxCoeff() == 0.0) {
+    o.y0_sub = o.center = offset;
+    o.y0_sub_err = o.center_err = Eigen::VectorXd::Zero(k);
+    return o;
+  }
+  const Eigen::VectorXd sr = S * r0, er = E * r0;
+  o.y0_sub = offset - sr;
+  o.center = offset + er;
+  const Eigen::VectorXd ar = r0.cwiseAbs();
+  const Eigen::VectorXd sabs = abs_mul(S, ar), eabs = abs_mul(E, ar);
+  RoundUpward up;
+  o.y0_sub_err = sabs * gamma_n(r0.size()) + (offset.cwiseAbs() + sr.cwiseAbs()) * kUnitMargin();
+  o.center_err = eabs * gamma_n(r0.size()) + (offset.cwiseAbs() + er.cwiseAbs()) * kUnitMargin();
+  return o;
+}
+
+// Y0: an outer zonotope of base_T − o (tracked coordinates of `mode`; o = offset ± offset_err,
+// elementwise), reduced to order max_order / 2; and how it approximates the base set.
 struct InitialZonotope {
   Eigen::VectorXd center;
   Eigen::MatrixXd generators;
   std::string approximation;
 };
 InitialZonotope initial_zonotope(const SetpointMode& mode, const ProductSet& base, const Eigen::VectorXd& offset,
-                                 const TubeOptions& opt) {
+                                 const Eigen::VectorXd& offset_err, const TubeOptions& opt) {
   const Eigen::Index k = static_cast<Eigen::Index>(mode.tracked.size());
   const auto tp = detail::tracked_position(mode);
   Eigen::VectorXd c0 = Eigen::VectorXd::Zero(k);
@@ -248,7 +273,7 @@ InitialZonotope initial_zonotope(const SetpointMode& mode, const ProductSet& bas
   Eigen::VectorXd err;
   {
     RoundUpward up;
-    err = (c0.cwiseAbs() + offset.cwiseAbs()) * kUnitMargin();
+    err = (c0.cwiseAbs() + offset.cwiseAbs()) * kUnitMargin() + offset_err;
   }
   Eigen::MatrixXd Y0G(k, static_cast<Eigen::Index>(gens.size()) + k);
   for (std::size_t j = 0; j < gens.size(); ++j) Y0G.col(static_cast<Eigen::Index>(j)) = gens[j];
@@ -282,7 +307,8 @@ ModeTube with_initial_base(const ModeTube& tube, const SetpointMode& mode, const
     throw std::invalid_argument(fmt::format("with_initial_base: mode '{}': the base set has dimension {}, expected {}",
                                             mode.name, base.dim(), mode.state_dim()));
   ModeTube t = tube;
-  const InitialZonotope y0 = initial_zonotope(mode, base, tube.offset, tube.options);
+  const OriginTerms ot = origin_terms(tube.offset, tube.E, tube.S, tube.reference_origin);
+  const InitialZonotope y0 = initial_zonotope(mode, base, ot.y0_sub, ot.y0_sub_err, tube.options);
   t.y0_center = y0.center;
   t.y0_generators = y0.generators;
   t.initial_approximation = y0.approximation;
@@ -292,7 +318,7 @@ ModeTube with_initial_base(const ModeTube& tube, const SetpointMode& mode, const
 
 Zonotope ModeTube::point_set(std::size_t sample) const {
   const auto& P = phi.at(sample);
-  Eigen::VectorXd c = offset + P.mid * y0_center + v_center[sample];
+  Eigen::VectorXd c = center_offset + P.mid * y0_center + v_center[sample];
   const Eigen::Index g0 = y0_generators.cols();
   const Eigen::Index gv = v_generators[sample].cols();
   Eigen::MatrixXd G(k, g0 + gv + k);
@@ -304,7 +330,7 @@ Zonotope ModeTube::point_set(std::size_t sample) const {
   const Eigen::VectorXd vabs = abs_hull(v_center[sample], Eigen::MatrixXd::Zero(k, 0));
   {
     RoundUpward up;
-    box += mag * (2.0 * gamma_n(k + 2)) + (offset.cwiseAbs() + vabs) * (2.0 * gamma_n(2));
+    box += mag * (2.0 * gamma_n(k + 2)) + (center_offset.cwiseAbs() + vabs) * (2.0 * gamma_n(2)) + center_offset_err;
     box.array() += detail::underflow_pad(k);
   }
   G.rightCols(k) = box.asDiagonal();
@@ -328,7 +354,7 @@ Zonotope ModeTube::segment_set(std::size_t sample) const {
   const Eigen::MatrixXd Pd = 0.5 * (P1.mid - P0.mid);
   const Eigen::Index g0 = y0_generators.cols();
   const Eigen::Index gv = v_generators[sample].cols();
-  Eigen::VectorXd c = offset + Pm * y0_center + v_center[sample];
+  Eigen::VectorXd c = center_offset + Pm * y0_center + v_center[sample];
   Eigen::MatrixXd G(k, 2 * g0 + 1 + gv + k);
   G.leftCols(g0) = Pm * y0_generators;
   G.col(g0) = Pd * y0_center;
@@ -340,7 +366,7 @@ Zonotope ModeTube::segment_set(std::size_t sample) const {
   {
     RoundUpward up;
     box += v_seg_extra[sample] + mag * (2.0 * gamma_n(k + 2)) +
-           (offset.cwiseAbs() + v_center[sample].cwiseAbs()) * (2.0 * gamma_n(2));
+           (center_offset.cwiseAbs() + v_center[sample].cwiseAbs()) * (2.0 * gamma_n(2)) + center_offset_err;
     box.array() += detail::underflow_pad(k);
   }
   G.rightCols(k) = box.asDiagonal();
@@ -399,7 +425,16 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     tube.S.row(a) = mode.initial_shift.row(c) - mode.equilibrium_map.row(c);
   }
   {
-    const InitialZonotope y0 = initial_zonotope(mode, mode.initial_base, tube.offset, opt);
+    // Reference origin r0: the centre of R_i (0 on unbounded coordinates, clamped into R_i).
+    tube.reference_origin.resize(m);
+    for (Eigen::Index l = 0; l < m; ++l) {
+      const double lo = mode.references.lower()(l), hi = mode.references.upper()(l);
+      tube.reference_origin(l) = std::isfinite(lo) && std::isfinite(hi) ? lo + 0.5 * (hi - lo) : std::clamp(0.0, lo, hi);
+    }
+    const OriginTerms ot = origin_terms(tube.offset, tube.E, tube.S, tube.reference_origin);
+    tube.center_offset = ot.center;
+    tube.center_offset_err = ot.center_err;
+    const InitialZonotope y0 = initial_zonotope(mode, mode.initial_base, ot.y0_sub, ot.y0_sub_err, opt);
     tube.y0_center = y0.center;
     tube.y0_generators = y0.generators;
     tube.initial_approximation = y0.approximation;

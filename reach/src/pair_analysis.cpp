@@ -19,8 +19,8 @@ using detail::kInf;
 using detail::LinearRows;
 using detail::PairTable;
 
-// Upper bound of max over [lo, hi] of c·x + d·|x| (d >= 0), inside RoundUpward.
-double term_max(double c, double d, double lo, double hi) {
+// Upper bound of max over [lo, hi] of c·x + d·|x − o| (d >= 0, o finite), inside RoundUpward.
+double term_max(double c, double d, double lo, double hi, double o = 0.0) {
   auto at = [&](double x) -> double {
     if (std::isinf(x)) {
       const double coef = (x > 0 ? c : -c) + d;
@@ -28,7 +28,7 @@ double term_max(double c, double d, double lo, double hi) {
       if (coef < 0) return -kInf;
       return 0.0;
     }
-    return c * x + d * std::abs(x);
+    return c * x + d * std::max(x - o, o - x);
   };
   return std::max(at(lo), at(hi));
 }
@@ -41,7 +41,7 @@ bool box_row_holds(const LinearRows& L, Eigen::Index row, const RefBox& b) {
   const double* c = L.coef.data() + row * L.coef.cols();
   const Eigen::Index mi = L.mi, mj = L.mj;
   double s = 0.0;
-  for (Eigen::Index l = 0; l < mi; ++l) s += term_max(c[l], c[mi + l], b.lo_i(l), b.hi_i(l));
+  for (Eigen::Index l = 0; l < mi; ++l) s += term_max(c[l], c[mi + l], b.lo_i(l), b.hi_i(l), L.ri_origin(l));
   for (Eigen::Index l = 0; l < mj; ++l) s += term_max(c[2 * mi + l], c[2 * mi + mj + l], b.lo_j(l), b.hi_j(l));
   if (std::isnan(s)) return false;
   const double r = L.rhs(row);

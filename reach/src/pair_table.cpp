@@ -95,10 +95,11 @@ struct RowBuilder {
     rhs.push_back(r);
     strict.push_back(s ? 1 : 0);
   }
-  LinearRows finish() {
+  LinearRows finish(const Eigen::VectorXd& origin = Eigen::VectorXd()) {
     LinearRows L;
     L.mi = mi;
     L.mj = mj;
+    L.ri_origin = origin.size() ? origin : Eigen::VectorXd::Zero(mi);
     const Eigen::Index w = 2 * mi + 2 * mj;
     const auto n = static_cast<Eigen::Index>(rhs.size());
     L.coef = Eigen::Map<RowMatrix>(coef.data(), n, w);
@@ -213,6 +214,16 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     RoundUpward up;
     return (ar.cwiseAbs() * gamma_n(8)).eval();
   };
+  // The maps act on r − r0: c·(r − r0) + di·|r − r0| ≤ R is stored as c·r + di·|r − r0| ≤ R + c·r0
+  // (the |·| term is evaluated about the origin, see LinearRows).
+  const Eigen::VectorXd& r0 = tube.reference_origin;
+  auto at_origin = [&](double rhs, const Eigen::VectorXd& c, const Eigen::VectorXd&) {
+    if (r0.size() == 0) return rhs;
+    RoundUpward up;
+    double u = 0.0;
+    for (Eigen::Index l = 0; l < r0.size(); ++l) u += (-c(l)) * r0(l);
+    return -(u - rhs);
+  };
   Eigen::VectorXd alpha, di;
   for (std::size_t s = 0; s < K; ++s) {
     const Zonotope Z = tube.point_set(s);
@@ -225,7 +236,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
         RoundUpward up;
         rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
       }
-      in.add(alpha, di, r.ar, dj_of(r.ar), rhs, r.strict);
+      in.add(alpha, di, r.ar, dj_of(r.ar), at_origin(rhs, alpha, di), r.strict);
     }
     for (const auto& b : tr.balls) {
       const auto d = static_cast<Eigen::Index>(b.pos.size());
@@ -272,7 +283,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
           RoundUpward up;
           rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
         }
-        xs.add(alpha, di, zj, zj, rhs, r.strict);
+        xs.add(alpha, di, zj, zj, at_origin(rhs, alpha, di), r.strict);
       }
       for (const auto& r : tr.outer) {
         const double low = -support_upper(Zs, (-r.a).eval());  // a lower bound of min over Zs of a·x
@@ -283,13 +294,14 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
           rhs = -((r.b - low) + std::abs(r.b) * kUnitMargin());
         }
         const Eigen::VectorXd nar = mj > 0 ? (-r.ar).eval() : zj;
-        outs.add(-alpha, di, nar, dj_of(r.ar), rhs, true);
+        const Eigen::VectorXd nalpha = -alpha;
+        outs.add(nalpha, di, nar, dj_of(r.ar), at_origin(rhs, nalpha, di), true);
       }
     }
   }
-  T->in = in.finish();
-  T->x = xs.finish();
-  T->out = outs.finish();
+  T->in = in.finish(tube.reference_origin);
+  T->x = xs.finish(tube.reference_origin);
+  T->out = outs.finish(tube.reference_origin);
   return T;
 }
 
@@ -299,7 +311,8 @@ bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const
   const double* c = rows.coef.data() + row * rows.coef.cols();
   const Eigen::Index mi = rows.mi, mj = rows.mj;
   double s = 0.0;
-  for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * ri[l] + c[mi + l] * std::abs(ri[l]);
+  const double* o = rows.ri_origin.data();
+  for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * ri[l] + c[mi + l] * std::max(ri[l] - o[l], o[l] - ri[l]);
   for (Eigen::Index l = 0; l < mj; ++l) s += c[2 * mi + l] * rj[l] + c[2 * mi + mj + l] * std::abs(rj[l]);
   const double r = rows.rhs(row);
   return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;

@@ -22,8 +22,12 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 ///   upper( α·r_i + d_i·|r_i| + β·r_j + d_j·|r_j| )  <=  rhs   (< when strict)
 /// with coefficients laid out as [α (mi) | d_i (mi) | β (mj) | d_j (mj)] (d ≥ 0), evaluated
 /// with upward rounding, so a row that holds in floating point holds in exact arithmetic.
+// Row q holds when  α·r_i + d_i·|r_i − o| + β·r_j + d_j·|r_j| <= rhs  (strict where marked),
+// coef = [α, d_i, β, d_j], o = ri_origin (zeros when empty): the tube's maps act on r_i − r0,
+// and their rounding and segment allowances grow with |r_i − r0|, not |r_i|.
 struct LinearRows {
   Eigen::Index mi = 0, mj = 0;
+  Eigen::VectorXd ri_origin;
   RowMatrix coef;
   Eigen::VectorXd rhs;
   std::vector<char> strict;

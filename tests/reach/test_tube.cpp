@@ -35,9 +35,10 @@ TEST_CASE("tube encloses sampled trajectories at samples and between them (indep
       const Zonotope Z = tube.segment_set(seg);
       Eigen::VectorXd y(tube.k);
       for (Eigen::Index a = 0; a < tube.k; ++a) y(a) = run.states[q](tube.tracked[static_cast<std::size_t>(a)]);
-      y -= M.mid * r;
+      const Eigen::VectorXd dr = r - tube.reference_origin;  // the maps act on r − r0
+      y -= M.mid * dr;
       const Box hull = interval_hull(Z);
-      const Eigen::VectorXd slack = M.rad * r.cwiseAbs() + Eigen::VectorXd::Constant(tube.k, 1e-9);
+      const Eigen::VectorXd slack = M.rad * dr.cwiseAbs() + Eigen::VectorXd::Constant(tube.k, 1e-9);
       const bool in = ((y.array() >= hull.lower().array() - slack.array()) &&
                        (y.array() <= hull.upper().array() + slack.array())).all();
       // The zonotope itself (tighter than its hull): via support functions in random directions.

@@ -147,6 +147,7 @@ std::optional<Eigen::Index> tracked_position(const reach::SetpointMode& mode, Ei
 
 namespace {
 
+// z ⊕ {M d}, d = r − r0 (the tube's maps act on the offset from its reference origin).
 Zonotope add_map(const Zonotope& z, const reach::MatrixEnclosure& M, const Eigen::VectorXd& r) {
   if (M.mid.cols() != r.size())
     throw std::invalid_argument("tube_state_set: the reference has the wrong dimension");
@@ -171,12 +172,12 @@ Zonotope add_map(const Zonotope& z, const reach::MatrixEnclosure& M, const Eigen
 
 Zonotope tube_state_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r) {
   if (sample >= tube.size()) throw std::invalid_argument("tube_state_set: sample outside the tube");
-  return add_map(tube.point_set(sample), tube.point_map(sample), r);
+  return add_map(tube.point_set(sample), tube.point_map(sample), r - tube.reference_origin);
 }
 
 Zonotope tube_segment_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r) {
   if (sample + 1 >= tube.size()) throw std::invalid_argument("tube_segment_set: segment outside the tube");
-  return add_map(tube.segment_set(sample), tube.segment_map(sample), r);
+  return add_map(tube.segment_set(sample), tube.segment_map(sample), r - tube.reference_origin);
 }
 
 std::array<double, 2> coordinate_range(const Zonotope& z, Eigen::Index coord) {

@@ -249,8 +249,11 @@ IntervalVector error_hull(const reach::SetpointMode& mode, const reach::ModeTube
   IntervalVector e(k);
   for (Eigen::Index i = 0; i < k; ++i) {
     const Eigen::Index xi = mode.tracked[static_cast<std::size_t>(i)];
+    // x_T ∈ Z ⊕ M (r − r0) and x*_T(r) = offset + E r, so e ∈ Z − offset − E r0 + (M − E)(r − r0).
     Interval v = Interval(zb.lower()(i), zb.upper()(i)) - Interval(mode.equilibrium_offset(xi));
     for (Eigen::Index j = 0; j < mode.reference_dim(); ++j) {
+      const double r0 = tube.reference_origin(j);
+      v -= Interval(mode.equilibrium_map(xi, j)) * Interval(r0);
       // M(t) - E_T = Φ(t) (shift_T - E_T): exactly 0 when the set moves with the reference
       // (hover), whatever rounding allowance the enclosure of M carries.
       if (tube.S.col(j).isZero(0.0)) continue;
@@ -262,7 +265,7 @@ IntervalVector error_hull(const reach::SetpointMode& mode, const reach::ModeTube
       if (!std::isfinite(lo) || !std::isfinite(hi))
         throw std::invalid_argument(fmt::format("error_hull: mode {}: the error depends on an unbounded reference",
                                                 mode.name));
-      v += coef * Interval(lo, hi);
+      v += coef * (Interval(lo, hi) - Interval(r0));
     }
     e(i) = v;
   }

@@ -4,9 +4,14 @@
 // Error coordinates e = x_T − x*_T(r) on the tracked coordinates T obey ė = A e + B w. With
 // e(0) ∈ S_i(r) − x*(r) = (base − offset) + (shift − E) r, the tracked state is, for every
 // x0 ∈ S_i(r), every admissible w and every r ∈ R_i,
-//     x_T(t) ∈ Z(t) ⊕ {M(t) r},   Z(t) = offset_T + Φ(t) Y0 ⊕ V(t),   M(t) = E_T + Φ(t)(shift_T − E_T),
-// with Φ(t) = e^{At}, Y0 an outer zonotope of base_T − offset_T and V(t) the disturbance
-// integral (time-varying pieces). Z does not depend on r: one tube per mode. The tube stores
+//     x_T(t) ∈ Z(t) ⊕ {M(t) (r − r0)},   Z(t) = offset_T + E_T r0 + Φ(t) Y0 ⊕ V(t),
+//     M(t) = E_T + Φ(t) S,   S = shift_T − E_T,
+// with Φ(t) = e^{At}, r0 = reference_origin (the centre of R_i), Y0 an outer zonotope of
+// base_T + S r0 − offset_T (the initial error set at r0) and V(t) the disturbance integral
+// (time-varying pieces). Expanding about r0 rather than 0 keeps the part that moves with r
+// small: Φ(t) enters both Z and M, and over a segment the two are enclosed independently,
+// which costs |Φ(t) − Φ(t_k)| (|Y0| + |S| |r − r0|). Z does not depend on r: one tube per
+// mode. The tube stores
 // Φ(t_k) (interval), V(t_k) (zonotope, order-reduced) and the bloating needed for a sound
 // enclosure over every [t_k, t_{k+1}]; point_set / segment_set / point_map / segment_map
 // assemble Z and M on demand. Over-approximation, sound in exact arithmetic (outward rounding
@@ -50,6 +55,8 @@ struct ModeTube {
   std::vector<double> times;
   bool converged = false;  ///< stopped by the convergence rule (not by the horizon)
   std::string initial_approximation;  ///< how S_i was over-approximated (outer, with the error)
+  // x_T(t) ∈ point_set(k) ⊕ {point_map(k) (r − reference_origin)} at t_k, and the same with
+  // segment_set / segment_map over [t_k, t_{k+1}].
   TubeOptions options;                ///< as computed
 
   // --- the representation (read through the accessors below) -------------------------------
@@ -57,7 +64,10 @@ struct ModeTube {
   Eigen::Index k = 0;  ///< tracked dimension
   Eigen::Index m = 0;  ///< reference dimension
   std::vector<Eigen::Index> tracked;
-  Eigen::VectorXd offset;       ///< offset_T (k)
+  Eigen::VectorXd offset;       ///< offset_T (k), the equilibrium offset on the tracked coordinates
+  Eigen::VectorXd reference_origin;   ///< r0 (m): maps act on r − r0
+  Eigen::VectorXd center_offset;      ///< offset_T + E_T r0, rounded ...
+  Eigen::VectorXd center_offset_err;  ///< ... with this elementwise error radius
   Eigen::MatrixXd E;            ///< E_T (k × m)
   Eigen::MatrixXd S;            ///< shift_T − E_T (k × m)
   Eigen::VectorXd y0_center;    ///< Y0 = (base_T − offset_T), outer zonotope
@@ -78,7 +88,7 @@ struct ModeTube {
   void clear_cache();
   /// Z(t_k) in tracked state coordinates (closed zonotope; box part as axis generators).
   Zonotope point_set(std::size_t sample) const;
-  /// M(t_k) as an interval matrix (k × m).
+  /// M(t_k) as an interval matrix (k × m); it multiplies r − reference_origin.
   MatrixEnclosure point_map(std::size_t sample) const;
   /// Encloses Z(t) for every t ∈ [t_k, t_{k+1}] (sample < size() − 1).
   Zonotope segment_set(std::size_t sample) const;
