@@ -10,6 +10,13 @@ if(SWITCHYARD_SANITIZE)
   target_compile_options(switchyard_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(switchyard_flags INTERFACE -fsanitize=address,undefined)
+  # GCC 12's flow-based warnings misfire on instrumented code inside libstdc++ (<regex>,
+  # std::string::assign: "may be used uninitialized", "accessing 9223372036854775810 bytes"),
+  # GCC bugs 105562 / 105329. They stay warnings here; the normal build keeps them errors.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(switchyard_flags INTERFACE -Wno-error=maybe-uninitialized -Wno-error=restrict
+      -Wno-error=stringop-overflow -Wno-error=stringop-overread -Wno-error=array-bounds)
+  endif()
 endif()
 
 add_custom_target(switchyard_header_checks)

@@ -28,11 +28,13 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   auto t1 = clock::now();
 
   out.pairs.resize(n * n);
+  reach::PairOptions pair_options = options.pair;
+  pair_options.keep_table = false;  // each pair once: do not keep N² tables in memory
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n * n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       const std::size_t i = k / n, j = k % n;
-      out.pairs[k] = reach::analyse_pair(library.modes[i], library.modes[j], tubes[i], options.pair);
+      out.pairs[k] = reach::analyse_pair(library.modes[i], library.modes[j], tubes[i], pair_options);
     }
     const std::size_t now = done.fetch_add(r.size()) + r.size();
     if (options.progress) options.progress(now, n * n);

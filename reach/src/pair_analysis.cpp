@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -149,9 +151,37 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   detail::check_pair_inputs(from, to, tube, "analyse_pair");
   if (options.grid_points < 2) throw std::invalid_argument("analyse_pair: grid_points must be >= 2");
   if (!(options.unbounded_cap > 0)) throw std::invalid_argument("analyse_pair: unbounded_cap must be > 0");
+  PairAnalysis pa;
+  const Box Ri = closed_inside(from.references), Rj = closed_inside(to.references);
+  // Quick rejections first, from the outer rows of S_j alone (most pairs of a large library
+  // end here, before the per-sample table is built).
+  {
+    const auto pre = detail::outer_table(from, to);
+    if (pre->structural_fail) {
+      pa.verdict = Consistency::NotConsistent;
+      pa.shape = ProductShape::Empty;
+      pa.reason = fmt::format("R^ij is empty (structural): {}", pre->structural_reason);
+      return pa;
+    }
+    if (!pre->unsupported)
+      if (auto why = detail::equilibrium_witness_box(from, to, tube, *pre, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper())) {
+        pa.verdict = Consistency::NotConsistent;
+        pa.shape = ProductShape::Empty;
+        pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, *why);
+        return pa;
+      }
+  }
   const auto table_ptr = detail::pair_table(from, to, tube);
   const PairTable& T = *table_ptr;
-  PairAnalysis pa;
+  struct Drop {
+    const SetpointMode& from;
+    const SetpointMode& to;
+    const ModeTube& tube;
+    bool active;
+    ~Drop() {
+      if (active) detail::drop_pair_table(from, to, tube);
+    }
+  } drop{from, to, tube, !options.keep_table};
   if (T.structural_fail) {
     pa.verdict = Consistency::NotConsistent;
     pa.shape = ProductShape::Empty;
@@ -163,7 +193,6 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     return pa;
   }
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
-  const Box Ri = closed_inside(from.references), Rj = closed_inside(to.references);
   const double horizon = options.horizon;
   // 0. Every state of S_i(r_i) already lies in S_j(r_j) (and in X_i): entered at t* = 0.
   if (detail::initial_inside(from, to, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper())) {
@@ -225,7 +254,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     if (glo(l) > ghi(l)) glo(l) = ghi(l);
   }
   int N = options.grid_points;
-  while (std::pow(static_cast<double>(N), static_cast<double>(dims)) > 2.0e5 && N > 2) --N;
+  while (std::pow(static_cast<double>(N), static_cast<double>(dims)) > static_cast<double>(options.grid_budget) && N > 2) --N;
+  if (N > 3 && N % 2 == 0) --N;  // odd: the grid contains the centre of the box
   std::size_t total = 1;
   for (Eigen::Index l = 0; l < dims; ++l) total *= static_cast<std::size_t>(N);
   std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked
@@ -243,16 +273,65 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       }
       // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped.
       const Eigen::VectorXd pi = p.head(mi), pj = p.tail(mj);
-      bool hopeless;
-      {
-        // (interval arithmetic with its own rounding control)
-        ScopedRounding<FE_TONEAREST> near;
-        hopeless = detail::equilibrium_witness_box(from, to, tube, T, pi, pi, pj, pj).has_value();
+      // (the table's precomputed rows of the equilibrium witness, evaluated upward)
+      bool hopeless = false;
+      if (T.eq_fast) {
+        bool inside = true;
+        for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q) inside = detail::row_holds(T.eq_in, q, pi.data(), pj.data());
+        for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
+          hopeless = detail::row_holds(T.eq_out, q, pi.data(), pj.data());
       }
       if (hopeless) continue;
       const auto ps = detail::scan_point(T, p.data(), p.data() + mi, horizon);
       if (ps.entered) {
         good.push_back(p);
+        good_entry.push_back(ps.entry_sample);
+      }
+    }
+  }
+  // 2b. A seed the grid may miss: r_i placing the equilibrium at the centre of S_j(r_j) (least
+  //     squares over the tracked coordinates that S_j bounds), r_j at the centre of R_j.
+  {
+    const Eigen::VectorXd rj_mid = (glo.tail(mj) + ghi.tail(mj)) * 0.5;
+    const auto tp = detail::tracked_position(from);
+    std::vector<Eigen::Index> rows;
+    std::vector<double> target;
+    for (const auto& e : to.initial_base.blocks()) {
+      Eigen::VectorXd c;
+      if (const auto* b = std::get_if<Box>(&e.set)) {
+        c = Eigen::VectorXd::Constant(b->dim(), std::numeric_limits<double>::quiet_NaN());
+        for (Eigen::Index l = 0; l < b->dim(); ++l)
+          if (std::isfinite(b->lower()(l)) && std::isfinite(b->upper()(l))) c(l) = 0.5 * (b->lower()(l) + b->upper()(l));
+      } else if (const auto* z = std::get_if<Ball>(&e.set)) {
+        c = z->center();
+      } else if (const auto* zz = std::get_if<Zonotope>(&e.set)) {
+        c = zz->center();
+      } else {
+        continue;
+      }
+      for (std::size_t l = 0; l < e.coords.size(); ++l) {
+        const Eigen::Index x = e.coords[l];
+        const double v = c(static_cast<Eigen::Index>(l));
+        if (std::isnan(v) || tp[static_cast<std::size_t>(x)] < 0) continue;
+        rows.push_back(x);
+        target.push_back(v + (mj > 0 ? to.initial_shift.row(x).dot(rj_mid) : 0.0));
+      }
+    }
+    if (!rows.empty() && mi > 0) {
+      Eigen::MatrixXd Ei(static_cast<Eigen::Index>(rows.size()), mi);
+      Eigen::VectorXd bi(static_cast<Eigen::Index>(rows.size()));
+      for (std::size_t q = 0; q < rows.size(); ++q) {
+        Ei.row(static_cast<Eigen::Index>(q)) = from.equilibrium_map.row(rows[q]);
+        bi(static_cast<Eigen::Index>(q)) = target[q] - from.equilibrium_offset(rows[q]);
+      }
+      Eigen::VectorXd ri = Ei.completeOrthogonalDecomposition().solve(bi);
+      for (Eigen::Index l = 0; l < mi; ++l) ri(l) = std::isfinite(ri(l)) ? std::clamp(ri(l), glo(l), ghi(l)) : glo(l);
+      Eigen::VectorXd seed(dims);
+      seed << ri, rj_mid;
+      RoundUpward up;
+      const auto ps = detail::scan_point(T, seed.data(), seed.data() + mi, horizon);
+      if (ps.entered) {
+        good.push_back(seed);
         good_entry.push_back(ps.entry_sample);
       }
     }
@@ -302,7 +381,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           if (box_ok(lo, hi)) {
             continue;  // the whole way is fine
           }
-          for (int it = 0; it < 40; ++it) {
+          // Bisection to a relative 1e-9 of the face position (about 30 steps, not 40).
+          for (int it = 0; it < 40 && std::abs(bad_v - good_v) > 1e-9 * std::max(1.0, std::abs(good_v)); ++it) {
             const double mid = 0.5 * (good_v + bad_v);
             v = mid;
             if (box_ok(lo, hi)) good_v = mid; else bad_v = mid;

@@ -381,6 +381,31 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   return ps;
 }
 
+void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
+  if (!tube.cache) return;
+  const std::string key = fingerprint(from) + "|" + fingerprint(to);
+  std::lock_guard<std::mutex> lock(tube.cache->mutex);
+  tube.cache->tables.erase(key);
+}
+
+std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const SetpointMode& to) {
+  auto T = std::make_shared<PairTable>();
+  T->mi = from.reference_dim();
+  T->mj = to.reference_dim();
+  const TargetRows tr = target_rows(from, to.initial_base, to.initial_shift, fmt::format("S_{}", to.name), false, 32);
+  T->structural_fail = tr.structural_fail;
+  T->structural_reason = tr.structural_reason;
+  T->unsupported = tr.unsupported;
+  T->unsupported_reason = tr.unsupported_reason;
+  if (tr.structural_fail || tr.unsupported) return T;
+  for (const auto& r : tr.outer) {
+    T->out_a.push_back(r.a);
+    T->out_ar.push_back(r.ar);
+    T->out_b.push_back(r.b);
+  }
+  return T;
+}
+
 std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
   if (!tube.cache) throw std::invalid_argument("consistency: the tube was not computed by mode_tube");
   const std::string key = fingerprint(from) + "|" + fingerprint(to);

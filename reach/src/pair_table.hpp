@@ -77,6 +77,13 @@ struct TubeCache {
 /// Builds (or fetches from the tube's cache) the table of (from, to). Thread-safe.
 std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube);
 
+/// Removes the table of (from, to) from the tube's cache (a graph build uses each once).
+void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube);
+
+/// Only what needs no tube samples: the structural and unsupported flags and the outer rows of
+/// S_j (out_a, out_ar, out_b), for the quick rejections before the full table is built.
+std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const SetpointMode& to);
+
 /// Evaluates one row with upward rounding; r_i, r_j as raw pointers (sizes mi, mj).
 bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj);
 

@@ -82,6 +82,12 @@ struct PairOptions {
   /// candidate product box and NotProduct witnesses; every verdict is then proven exactly on
   /// boxes (box-in-polytope) or points, never read off the grid.
   int grid_points = 9;
+  /// At most this many grid pairs: grid_points is lowered until grid_points^(m_i+m_j) fits.
+  std::size_t grid_budget = 4096;
+  /// Keep the per-sample table of the pair in the tube's cache (later consistent_switch calls
+  /// on the same pair reuse it). A graph build analyses each pair once and turns this off:
+  /// the tables of N² pairs would not fit in memory.
+  bool keep_table = true;
   /// Unbounded reference coordinates (hover: R²) are explored on [-cap, cap] (a product box may
   /// still come out unbounded when the inequalities do not involve that coordinate).
   double unbounded_cap = 100.0;
