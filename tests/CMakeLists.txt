@@ -18,6 +18,11 @@ function(switchyard_test_suite name)
   set_tests_properties(${name} PROPERTIES LABELS unit)
   add_test(NAME ${name}_long COMMAND ${name}_tests --test-suite=long --force-colors=0)
   set_tests_properties(${name}_long PROPERTIES LABELS long)
+  if(SWITCHYARD_SANITIZE)
+    # Caches that fontconfig, Graphviz, Cairo and OSMesa keep for the process (tests/lsan.supp).
+    set_tests_properties(${name} ${name}_long PROPERTIES
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  endif()
 endfunction()
 
 switchyard_test_suite(sets DEPS switchyard::sets fmt::fmt)

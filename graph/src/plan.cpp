@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 
@@ -36,6 +37,25 @@ struct BfsStop : boost::default_bfs_visitor {
     if ((*goal)(v)) throw Found{v};
   }
 };
+
+// A colour map that needs no O(V) reset per query: a vertex is white unless its stamp is the
+// current query's epoch (Boost.Graph's ReadWritePropertyMap concept).
+struct StampColorMap {
+  using key_type = Vertex;
+  using value_type = boost::default_color_type;
+  using reference = value_type;
+  using category = boost::read_write_property_map_tag;
+  std::uint32_t* stamp;
+  boost::default_color_type* color;
+  std::uint32_t epoch;
+};
+inline boost::default_color_type get(const StampColorMap& m, Vertex v) {
+  return m.stamp[v] == m.epoch ? m.color[v] : boost::white_color;
+}
+inline void put(const StampColorMap& m, Vertex v, boost::default_color_type c) {
+  m.stamp[v] = m.epoch;
+  m.color[v] = c;
+}
 
 template <class Goal>
 struct DijkstraStop : boost::default_dijkstra_visitor {
@@ -94,6 +114,12 @@ struct Planner::Impl {
   std::vector<Box> refs;
   CsrGraph csr;
   std::vector<double> weight;  // by edge index
+  // Scratch of the switch-count search, reused across queries (one query at a time).
+  std::mutex scratch_mutex;
+  std::vector<std::uint32_t> stamp;
+  std::vector<boost::default_color_type> color;
+  std::vector<Vertex> pred;
+  std::uint32_t epoch = 0;
 };
 
 Planner::Planner(const ConsistentGraph& graph, std::vector<Box> mode_references) : impl_(std::make_unique<Impl>()) {
@@ -176,9 +202,40 @@ PlanResult Planner::plan(const PlanRequest& req) const {
       return t.to == req.to && (!use_to_ref || !req.to_ref || box_contains(t.to_refs, *req.to_ref));
     };
     const std::size_t V = boost::num_vertices(impl_->csr);
+    std::optional<Vertex> hit;
+    // Fewest switches, the common query: BFS on reused scratch, O(visited) per query.
+    if (req.cost == Cost::Switches && colors_out == nullptr) {
+      Impl& im = *impl_;
+      std::lock_guard<std::mutex> lock(im.scratch_mutex);
+      if (im.stamp.size() != V) {
+        im.stamp.assign(V, 0);
+        im.color.assign(V, boost::white_color);
+        im.pred.assign(V, 0);
+        im.epoch = 0;
+      }
+      if (++im.epoch == 0) {  // wrapped: reset once every 2^32 queries
+        std::fill(im.stamp.begin(), im.stamp.end(), 0);
+        im.epoch = 1;
+      }
+      for (Vertex v : sources) im.pred[v] = v;
+      StampColorMap cmap{im.stamp.data(), im.color.data(), im.epoch};
+      boost::queue<Vertex> q;
+      BfsStop<decltype(goal)> vis;
+      vis.goal = &goal;
+      vis.pred = &im.pred;
+      try {
+        boost::breadth_first_visit(impl_->csr, sources.begin(), sources.end(), q, vis, cmap);
+      } catch (const Found& f) {
+        hit = f.v;
+      }
+      if (!hit) return std::nullopt;
+      std::vector<Vertex> path{*hit};
+      while (im.pred[path.back()] != path.back()) path.push_back(im.pred[path.back()]);
+      std::reverse(path.begin(), path.end());
+      return path;
+    }
     std::vector<Vertex> pred(V);
     for (std::size_t v = 0; v < V; ++v) pred[v] = static_cast<Vertex>(v);
-    std::optional<Vertex> hit;
     try {
       if (req.cost == Cost::Switches || colors_out != nullptr) {
         std::vector<boost::default_color_type> color(V, boost::white_color);

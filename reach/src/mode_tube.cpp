@@ -446,7 +446,11 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   // --- matrices -------------------------------------------------------------------------------
   const Eigen::MatrixXd& A = mode.dynamics.A;
   const ExpAndIntegral ei = expm_and_integral(A, delta);
-  const auto [F1, F2] = abs_exp_remainders(A, delta);
+  // Named members, not a structured binding: lambdas below capture F1 (clang 14 cannot
+  // capture structured bindings).
+  const auto remainders = abs_exp_remainders(A, delta);
+  const Eigen::MatrixXd& F1 = remainders.first;
+  const Eigen::MatrixXd& F2 = remainders.second;
   const SegmentFactors sf = segment_factors(A, ei.phi, F1, F2, delta);
   const Eigen::MatrixXd absPhiStep = [&] {
     RoundUpward up;

@@ -59,7 +59,10 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   std::lock_guard<std::mutex> lock(graphviz_mutex());
   CStrings cs;
   agseterr(AGERR);
-  GVC_t* gvc = gvContext();
+  // One Graphviz context for the process, never freed: Graphviz 2.42's pango plugin keeps a
+  // static pointer to the last font name, which freeing a context's font dictionary leaves
+  // dangling (heap-use-after-free in textspan_size on the next layout, seen under ASan).
+  static GVC_t* const gvc = gvContext();
   if (gvc == nullptr) throw std::runtime_error("layout_graph: gvContext failed");
   Agraph_t* g = agopen(cs("G"), Agdirected, nullptr);
   agattr(g, AGRAPH, cs("rankdir"), cs(spec.left_to_right ? "LR" : "TB"));
@@ -110,7 +113,6 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   }
   if (gvLayout(gvc, g, "dot") != 0) {
     agclose(g);
-    gvFreeContext(gvc);
     throw std::runtime_error("layout_graph: Graphviz dot layout failed (are the Graphviz plugins configured? `dot -c`)");
   }
   const boxf bb = GD_bb(g);
@@ -163,7 +165,6 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   }
   gvFreeLayout(gvc, g);
   agclose(g);
-  gvFreeContext(gvc);
   return out;
 }
 
