@@ -266,6 +266,11 @@ std::vector<PanelGeom> layout_figure(cairo_t* cr, const Figure& fig) {
         mt = std::max(mt, 0.5 * fs + 2.0);
       }
     }
+    if (ax.scene && !ax.scene->zlabel.empty()) {
+      // The vertical axis's tick labels and title sit left of the scene's leftmost edge, which
+      // the projection may put at the panel's left side: keep room for them in the cell.
+      ml += measure(cr, ax.scene->zlabel, fs, fig).width + measure(cr, "-00", fs * 0.9, fig).width + 10.0;
+    }
     g.ax = g.cell_x + ml;
     g.ay = g.cell_y + mt;
     g.aw = std::max(1.0, cw - ml - mr);

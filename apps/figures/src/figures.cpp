@@ -252,7 +252,7 @@ r::Figure figure3(const PaperData& d) {
   ax.equal_aspect = true;
   ax.xlim = r::Range{-5, 9};
   ax.ylim = r::Range{-5, 5};
-  ax.legend = r::LegendPosition::LowerRight;
+  ax.legend = r::LegendPosition::UpperRight;  // the lower right holds S_3
   draw_projected(ax, project_product(initial_set(d.modes[0].mode, d.r1), {VX, VZ}), s_style(1, "S_1(r_1)"));
   draw_projected(ax, project_product(initial_set(d.modes[1].mode, d.r2), {VX, VZ}), s_style(2, "S_2(r_2)"));
   draw_projected(ax, project_product(initial_set(d.modes[2].mode, d.r3), {VX, VZ}), s_style(3, "S_3(r_3)"));
@@ -521,10 +521,13 @@ r::Figure figure7_views(const PaperData& d) {
   r::add_point(s, point(res.states.front()), r::rgb(0x000000), 6.0, "x(0)");
   for (std::size_t k = 0; k < res.switch_states.size(); ++k)
     r::add_point(s, point(res.switch_states[k]), stage_colors[k + 1], 6.0,
-                 fmt::format("switch {} \u2192 {} at t = {}", mode_markup(k), mode_markup(k + 1),
-                             seconds(res.switch_times[k])));
+                 fmt::format("switch {} \u2192 {}", mode_markup(k), mode_markup(k + 1)));
+  std::string times;
+  for (std::size_t k = 0; k < res.switch_times.size(); ++k) times += fmt::format("{}{}", k ? " and " : "", seconds(res.switch_times[k]));
   r::Figure fig = r::make_figure(1, 3, 760, 290);
-  fig.title = "Fig. 7: the takeoff q_1 \u2192 q_2 \u2192 q_3 on the nonlinear plant, with the next modes' initial sets";
+  fig.title = fmt::format("Fig. 7: the takeoff q_1 \u2192 q_2 \u2192 q_3 on the nonlinear plant (switches at t = {}), with the "
+                          "next modes' initial sets",
+                          times);
   const double az[3] = {-60, -120, -10};
   const double el[3] = {25, 20, 10};
   for (int i = 0; i < 3; ++i) {
@@ -537,6 +540,7 @@ r::Figure figure7_views(const PaperData& d) {
       for (auto& p : si.points) p.label.clear();
     }
     r::show_scene(ax, si, r::Camera{az[i], el[i]});
+    if (i == 0) ax.legend = r::LegendPosition::UpperLeft;  // upper right would cover S_3
   }
   return fig;
 }
