@@ -103,6 +103,14 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
       }
       fmt::print(stderr, "\r{} -> {} done{}\n", from.name, to.name, std::string(50, ' '));
     });
+  // "Already inside at t* = 0" as consistent_switch decides it: once when neither set moves
+  // with its reference (then it does not depend on r), else per point.
+  const bool sets_fixed = (from.initial_shift.size() == 0 || from.initial_shift.cwiseAbs().maxCoeff() == 0.0) &&
+                          (to.initial_shift.size() == 0 || to.initial_shift.cwiseAbs().maxCoeff() == 0.0);
+  const bool inside_everywhere =
+      sets_fixed && !T.structural_fail && !T.unsupported &&
+      detail::initial_inside(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
+                             to.references.upper());
   const auto t0 = std::chrono::steady_clock::now();
   auto body = [&](const tbb::blocked_range<std::size_t>& range) {
     Eigen::VectorXd ri(mi), rj(mj);
@@ -114,6 +122,8 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
         r.verdict = Consistency::NotConsistent;
       } else if (T.unsupported) {
         r.verdict = Consistency::Unknown;
+      } else if (inside_everywhere || (!sets_fixed && detail::initial_inside(from, to, ri, ri, rj, rj))) {
+        r.verdict = Consistency::Consistent;  // entered at t* = 0
       } else {
         detail::PointScan ps;
         bool fast_witness = false;

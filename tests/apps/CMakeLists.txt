@@ -49,13 +49,14 @@ cli_test(sweep "-DARGS=${SY}\;sweep\;${EX}\;--from\;cruise\;--to\;fast\;--grid\;
   "-DSTDOUT=49 reference pairs")
 cli_test(synth "-DARGS=${SY}\;synth\;--modes\;4\;--seed\;3\;-o\;${OUT}/synth4.toml" -DCODE=0 "-DSTDOUT=edge density")
 cli_test(synth_graph "-DARGS=${SY}\;graph\;${OUT}/synth4.toml" -DCODE=0 "-DSTDOUT=4 modes")
-set_tests_properties(cli_synth_graph PROPERTIES DEPENDS cli_synth)
+set_tests_properties(cli_synth PROPERTIES FIXTURES_SETUP synth4)
+set_tests_properties(cli_synth_graph PROPERTIES FIXTURES_REQUIRED synth4)
 
 # The helicopter library written by the helicopter app (apps/helicopter/helicopter.toml).
 if(EXISTS ${PROJECT_SOURCE_DIR}/apps/helicopter/helicopter.toml)
   cli_test(graph_helicopter "-DARGS=${SY}\;graph\;${PROJECT_SOURCE_DIR}/apps/helicopter/helicopter.toml\;--json\;${OUT}/heli.json"
     -DCODE=0 -DJSON=${OUT}/heli.json "-DJSON_CHECKS=modes.length=4")
 endif()
-# The synthetic library's edge density needs a full graph build (minutes on 2 cores while
-# reach decides undecided pairs by a grid): run with the long suite.
-set_tests_properties(cli_synth cli_synth_graph PROPERTIES LABELS "cli;long")
+# The synthetic library's edge density needs a full graph build of its 4 modes (well under a
+# second since reach's quick rejections; it took minutes before and ran with the long suite).
+set_tests_properties(cli_synth cli_synth_graph PROPERTIES LABELS "cli")
