@@ -398,7 +398,8 @@ void draw_figure(cairo_t* cr, const Figure& fig, double px_per_pt) {
       draw_text(cr, ax.title, fs * 1.1, fig.font_family, cx, g.cell_y + 3.0, Anchor::Top, black);
     }
     if (ax.scene) {
-      draw_scene_panel(cr, *ax.scene, ax.camera, g.ax, g.ay, g.aw, g.ah, px_per_pt, fig);
+      draw_scene_panel(cr, *ax.scene, ax.camera, g.ax, g.ay, g.aw, g.ah, px_per_pt, fig, g.cell_x + 2.0,
+                       g.ax + g.aw - g.cell_x - 2.0);
       cairo_restore(cr);
       continue;
     }

@@ -36,8 +36,11 @@ int tick_decimals(double step);
 void apply_line(cairo_t* cr, const Style& s);
 void apply_dash(cairo_t* cr, Dash d, double width);
 
-/// Draw a 3-D scene panel into the rectangle (points); defined in scene3d.cpp.
+/// Draw a 3-D scene panel into the rectangle (points); defined in scene3d.cpp. The legend may
+/// use the wider horizontal range [legend_x, legend_x + legend_w] (the panel's cell: the room
+/// kept left of the scene for the vertical axis's labels is mostly empty above them).
 void draw_scene_panel(cairo_t* cr, const Scene3D& scene, const Camera& cam, double x, double y,
-                      double w, double h, double px_per_pt, const Figure& fig);
+                      double w, double h, double px_per_pt, const Figure& fig, double legend_x,
+                      double legend_w);
 
 }  // namespace switchyard::render::detail

@@ -561,7 +561,7 @@ Eigen::Vector3d project_point(const Scene3D& s, const Camera& cam, int width, in
 namespace detail {
 
 void draw_scene_panel(cairo_t* cr, const Scene3D& sc, const Camera& cam, double x, double y, double w, double h,
-                      double px_per_pt, const Figure& fig) {
+                      double px_per_pt, const Figure& fig, double legend_x, double legend_w) {
   const int W = std::max(1, static_cast<int>(std::lround(w * px_per_pt)));
   const int H = std::max(1, static_cast<int>(std::lround(h * px_per_pt)));
   const double kx = w / W, ky = h / H;  // points per pixel
@@ -709,8 +709,11 @@ void draw_scene_panel(cairo_t* cr, const Scene3D& sc, const Camera& cam, double 
       occ.push_back(to_pt(Eigen::Vector3d((k & 1) ? bh.x() : -bh.x(), t * bh.y(), (k & 2) ? bh.z() : -bh.z())));
     }
   for (const Rect& r : taken) occ.emplace_back(r.x + 0.5 * r.w, r.y + 0.5 * r.h);
-  const std::array<std::array<double, 2>, 4> corners{
-      {{x + w - tw - 2.0, y + 2.0}, {x + 2.0, y + 2.0}, {x + 2.0, y + h - th - 2.0}, {x + w - tw - 2.0, y + h - th - 2.0}}};
+  const double lx0 = std::min(x, legend_x), lx1 = std::max(x + w, legend_x + legend_w);
+  const std::array<std::array<double, 2>, 4> corners{{{lx1 - tw - 2.0, y + 2.0},
+                                                      {lx0 + 2.0, y + 2.0},
+                                                      {lx0 + 2.0, y + h - th - 2.0},
+                                                      {lx1 - tw - 2.0, y + h - th - 2.0}}};
   std::size_t pick = 0, best = std::numeric_limits<std::size_t>::max();
   for (std::size_t c = 0; c < 4; ++c) {
     std::size_t n = 0;

@@ -540,7 +540,6 @@ r::Figure figure7_views(const PaperData& d) {
       for (auto& p : si.points) p.label.clear();
     }
     r::show_scene(ax, si, r::Camera{az[i], el[i]});
-    if (i == 0) ax.legend = r::LegendPosition::UpperLeft;  // upper right would cover S_3
   }
   return fig;
 }
