@@ -227,14 +227,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       return pa;
     }
   }
-  // 1b. Every pair inconsistent: the equilibrium argument over the whole product box.
-  if (auto why = detail::equilibrium_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper())) {
-    pa.verdict = Consistency::NotConsistent;
-    pa.shape = ProductShape::Empty;
-    pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, *why);
-    return pa;
-  }
-  // 1c. Every pair inconsistent: one initial state leaves X_i before it can enter S_j.
+  // 1b. Every pair inconsistent: one initial state leaves X_i before it can enter S_j.
   if (auto ew = detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper(), 0,
                                          detail::kExitScanSamples)) {
     pa.verdict = Consistency::NotConsistent;

@@ -217,7 +217,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   // The maps act on r − r0: c·(r − r0) + di·|r − r0| ≤ R is stored as c·r + di·|r − r0| ≤ R + c·r0
   // (the |·| term is evaluated about the origin, see LinearRows).
   const Eigen::VectorXd& r0 = tube.reference_origin;
-  auto at_origin = [&](double rhs, const Eigen::VectorXd& c, const Eigen::VectorXd&) {
+  auto at_origin = [&](double rhs, const Eigen::VectorXd& c) {
     if (r0.size() == 0) return rhs;
     RoundUpward up;
     double u = 0.0;
@@ -236,7 +236,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
         RoundUpward up;
         rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
       }
-      in.add(alpha, di, r.ar, dj_of(r.ar), at_origin(rhs, alpha, di), r.strict);
+      in.add(alpha, di, r.ar, dj_of(r.ar), at_origin(rhs, alpha), r.strict);
     }
     for (const auto& b : tr.balls) {
       const auto d = static_cast<Eigen::Index>(b.pos.size());
@@ -283,7 +283,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
           RoundUpward up;
           rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
         }
-        xs.add(alpha, di, zj, zj, at_origin(rhs, alpha, di), r.strict);
+        xs.add(alpha, di, zj, zj, at_origin(rhs, alpha), r.strict);
       }
       for (const auto& r : tr.outer) {
         const double low = -support_upper(Zs, (-r.a).eval());  // a lower bound of min over Zs of a·x
@@ -295,7 +295,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
         }
         const Eigen::VectorXd nar = mj > 0 ? (-r.ar).eval() : zj;
         const Eigen::VectorXd nalpha = -alpha;
-        outs.add(nalpha, di, nar, dj_of(r.ar), at_origin(rhs, nalpha, di), true);
+        outs.add(nalpha, di, nar, dj_of(r.ar), at_origin(rhs, nalpha), true);
       }
     }
   }

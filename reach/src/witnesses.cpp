@@ -395,6 +395,7 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       const Eigen::VectorXd u0 = P.mid.transpose() * a;
       const double scale = u0.cwiseAbs().maxCoeff();
       if (!(scale > 0)) continue;
+      const Eigen::VectorXd g = M.mid.transpose() * a;  // the row's coefficients on r_i
       std::optional<Eigen::VectorXd> y;
       Eigen::VectorXd yT(tube.k);
       bool found = false;
@@ -406,7 +407,6 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
         y = base_maximizer(from, tp, u);
         if (!y) return std::nullopt;
         for (Eigen::Index i = 0; i < tube.k; ++i) yT(i) = (*y)(from.tracked[static_cast<std::size_t>(i)]);
-        const Eigen::VectorXd g = M.mid.transpose() * a;
         double est = a.dot(tube.offset) + u0.dot(yT - tube.offset);
         bool bounded = true;
         for (Eigen::Index l = 0; l < g.size(); ++l) {
