@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include "kernels.hpp"
+
 #include <fmt/format.h>
 
 #include <stdexcept>
@@ -14,7 +16,15 @@ namespace switchyard::detail {
 
 template <class Derived>
 void require_finite(const Eigen::DenseBase<Derived>& m, std::string_view what) {
-  if (!m.allFinite()) fail(fmt::format("{}: expected finite entries (no NaN or infinity)", what));
+  bool finite;
+  if constexpr (static_cast<bool>(Derived::Flags & Eigen::DirectAccessBit) &&
+                (Derived::IsVectorAtCompileTime || !static_cast<bool>(Derived::IsRowMajor)))
+    finite = m.derived().outerStride() == m.rows() || m.cols() == 1
+                 ? kernels::all_finite(m.derived().data(), m.size())
+                 : m.allFinite();
+  else
+    finite = m.allFinite();
+  if (!finite) fail(fmt::format("{}: expected finite entries (no NaN or infinity)", what));
 }
 
 inline void require_same_dim(Eigen::Index expected, Eigen::Index got, std::string_view what) {

@@ -7,6 +7,7 @@
 
 #include "check.hpp"
 #include "containment_detail.hpp"
+#include "kernels.hpp"
 #include "vertices_detail.hpp"
 
 #include <algorithm>
@@ -47,27 +48,10 @@ class Scratch {
   double* data_ = stack_;
 };
 
-// s_i = sum_j |g_ij| accumulated column by column in the current rounding mode (any order of
-// the additions gives an upper bound under upward rounding and a lower bound under downward
-// rounding). Two independent partial sums (even and odd columns) halve the dependency chain.
-// `s` has room for 2 n doubles.
+// s_i = sum_j |g_ij| in the current rounding mode (any order of the additions gives an upper
+// bound under upward rounding and a lower bound under downward rounding).
 inline void abs_row_sums(const Eigen::MatrixXd& G, double* s) {
-  const Eigen::Index n = G.rows(), m = G.cols();
-  const double* g = G.data();
-  double* s2 = s + n;
-  for (Eigen::Index i = 0; i < n; ++i) s[i] = 0, s2[i] = 0;
-  Eigen::Index j = 0;
-  for (; j + 2 <= m; j += 2) {
-    const double* a = g + j * n;
-    const double* b = a + n;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      s[i] += std::abs(a[i]);
-      s2[i] += std::abs(b[i]);
-    }
-  }
-  if (j < m)
-    for (Eigen::Index i = 0; i < n; ++i) s[i] += std::abs(g[j * n + i]);
-  for (Eigen::Index i = 0; i < n; ++i) s[i] += s2[i];
+  detail::kernels::abs_row_sums(G.data(), G.rows(), G.cols(), s);
 }
 
 // Squared distance enclosure [lo, hi] of a point enclosure v (intervals) to p, inside

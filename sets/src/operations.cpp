@@ -38,7 +38,21 @@ Zonotope minkowski_sum(const Zonotope& a, const Zonotope& b) {
   Eigen::MatrixXd g(a.dim(), a.num_generators() + b.num_generators());
   g.leftCols(a.num_generators()) = a.generators();
   g.rightCols(b.num_generators()) = b.generators();
-  return Zonotope(a.center() + b.center(), std::move(g));
+  // The generators are copies of valid ones; only the center's sum can overflow.
+  Eigen::VectorXd c = a.center() + b.center();
+  detail::require_finite(c, "minkowski_sum(Zonotope, Zonotope): center");
+  return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
+}
+
+Zonotope minkowski_sum(Zonotope&& a, const Zonotope& b) {
+  detail::require_same_dim(a.dim(), b.dim(), "minkowski_sum(Zonotope, Zonotope)");
+  const Eigen::Index ma = a.num_generators(), mb = b.num_generators();
+  auto [c, g] = std::move(a).take();
+  g.conservativeResize(Eigen::NoChange, ma + mb);
+  g.rightCols(mb) = b.generators();
+  c += b.center();
+  detail::require_finite(c, "minkowski_sum(Zonotope, Zonotope): center");
+  return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
 }
 
 Zonotope minkowski_sum(const Zonotope& a, const Box& b) { return minkowski_sum(a, to_zonotope(b)); }
@@ -59,8 +73,8 @@ Box minkowski_sum(const Box& a, const Box& b) {
 Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& z) {
   detail::require_same_dim(z.dim(), M.cols(), "linear_map(M, Zonotope): columns of M vs dim");
   detail::require_finite(M, "linear_map: M");
-  // Column by column, M g_j = sum_k M(:, k) g_kj: contiguous, vectorized axpys. For the small
-  // sizes of reachability loops this beats Eigen's blocked GEMM, which has a setup cost.
+  // Column by column with the output in registers (kernels::small_gemm). For the small sizes
+  // of reachability loops this beats Eigen's blocked GEMM, which has a setup cost.
   const Eigen::Index k = M.rows(), n = M.cols(), m = z.num_generators();
   Eigen::MatrixXd g(k, m);
   Eigen::VectorXd c(k);
@@ -68,13 +82,12 @@ Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& 
     g.noalias() = M * z.generators();
     c.noalias() = M * z.center();
   } else {
-    const auto apply = [&](const double* x, double* out) {
-      Eigen::Map<Eigen::VectorXd> o(out, k);
-      o = M.col(0) * x[0];
-      for (Eigen::Index q = 1; q < n; ++q) o += M.col(q) * x[q];
-    };
-    for (Eigen::Index j = 0; j < m; ++j) apply(z.generators().col(j).data(), g.col(j).data());
-    apply(z.center().data(), c.data());
+    // The kernel wants M contiguous (a Ref may have a larger outer stride).
+    const bool contiguous = M.outerStride() == k;
+    const Eigen::MatrixXd copy = contiguous ? Eigen::MatrixXd() : Eigen::MatrixXd(M);
+    const double* mp = contiguous ? M.data() : copy.data();
+    detail::kernels::small_gemm(mp, k, n, z.generators().data(), m, g.data());
+    detail::kernels::small_gemm(mp, k, n, z.center().data(), 1, c.data());
   }
   return Zonotope(std::move(c), std::move(g));
 }
@@ -185,8 +198,7 @@ Box interval_hull(const Zonotope& z) {
   {
     RoundUpward up;
     // Under upward rounding the accumulated sum bounds sum_j |g_ij| from above.
-    hi.setZero();
-    for (Eigen::Index j = 0; j < z.num_generators(); ++j) hi += z.generators().col(j).cwiseAbs();
+    detail::kernels::abs_row_sums(z.generators().data(), n, z.num_generators(), hi.data());
     lo = hi - z.center();  // upper bound of s - c, so -lo is a lower bound of c - s
     lo = -lo;
     hi += z.center();
@@ -208,20 +220,7 @@ Box interval_hull(const Ball& b) {
 
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support(Zonotope, d)");
-  // y = G^T d by Eigen's vectorized GEMV into a stack buffer (no allocation up to 256
-  // generators), then sum |y_j|.
-  const Eigen::Index m = z.num_generators();
-  constexpr Eigen::Index kStack = 256;
-  double stack[kStack];
-  Eigen::VectorXd heap;
-  double* y = stack;
-  if (m > kStack) {
-    heap.resize(m);
-    y = heap.data();
-  }
-  Eigen::Map<Eigen::VectorXd> ym(y, m);
-  ym.noalias() = z.generators().transpose() * d;
-  return z.center().dot(d) + ym.cwiseAbs().sum();
+  return z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
 }
 
 namespace {
@@ -244,11 +243,9 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
   const Eigen::Index n = z.dim();
   RoundUpward up;
-  double s = dot_bounds(d.data(), z.center().data(), n).up;
-  for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
-    const DotBounds b = dot_bounds(d.data(), z.generators().col(j).data(), n);
-    s += std::max(b.up, b.neg_up);  // |d . g| <= max(up, neg_up)
-  }
+  // |d . g| <= max(up(d . g), up(-d . g)) per column, summed upward (kernels::abs_dot_sum_upper).
+  double s = dot_bounds(d.data(), z.center().data(), n).up +
+             detail::kernels::abs_dot_sum_upper(z.generators().data(), n, z.num_generators(), d.data());
   opaque(s);  // computed before the guard restores the caller's rounding mode
   return s;
 }

@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -22,32 +23,80 @@ const std::vector<Eigen::Index>& top_generators(const Eigen::MatrixXd& G, Eigen:
   const auto m = static_cast<std::size_t>(G.cols());
   score.resize(m);
   idx.resize(m);
+  std::iota(idx.begin(), idx.end(), Eigen::Index{0});
   const Eigen::Index n = G.rows();
-  for (Eigen::Index j = 0; j < G.cols(); ++j) {
-    const double* g = G.data() + j * n;
-    double one = 0, inf = 0, two = 0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double a = std::abs(g[i]);
-      one += a;
-      inf = std::max(inf, a);
-      two += a * a;
-    }
-    score[static_cast<std::size_t>(j)] = method == ReductionMethod::Combastel ? two : one - inf;
-    idx[static_cast<std::size_t>(j)] = j;
+  if (method == ReductionMethod::Combastel) {
+    for (Eigen::Index j = 0; j < G.cols(); ++j) score[static_cast<std::size_t>(j)] = G.col(j).squaredNorm();
+  } else {
+    detail::kernels::girard_scores(G.data(), n, G.cols(), score.data());
   }
-  const auto k = static_cast<std::ptrdiff_t>(keep);
-  // Larger score first; ties by column so that the result does not depend on the library.
-  auto greater = [&](Eigen::Index a, Eigen::Index b) {
-    const double sa = score[static_cast<std::size_t>(a)], sb = score[static_cast<std::size_t>(b)];
-    return sa > sb || (sa == sb && a < b);
-  };
-  if (k > 0 && k < static_cast<std::ptrdiff_t>(m)) std::nth_element(idx.begin(), idx.begin() + k, idx.end(), greater);
-  std::sort(idx.begin(), idx.begin() + k);
-  std::sort(idx.begin() + k, idx.end());
+  // The kept set is "larger score first, ties by lower column": the `keep`-th largest score τ
+  // (one selection on the scores, no sorting), then one pass in column order keeps the
+  // scores above τ and the first ties at τ, so both parts come out in increasing column order.
+  if (keep <= 0 || keep >= G.cols()) return idx;
+  thread_local std::vector<double> sorted;
+  sorted.assign(score.begin(), score.end());
+  const auto kth = sorted.begin() + static_cast<std::ptrdiff_t>(keep - 1);
+  std::nth_element(sorted.begin(), kth, sorted.end(), std::greater<>());
+  const double tau = *kth;
+  std::size_t above = 0;
+  for (double v : score) above += (v > tau);
+  std::size_t ties = static_cast<std::size_t>(keep) - above;  // ties at τ still to keep
+  std::size_t front = 0, back = static_cast<std::size_t>(keep);
+  for (std::size_t j = 0; j < m; ++j) {
+    bool kept = score[j] > tau;
+    if (!kept && score[j] == tau && ties > 0) {
+      kept = true;
+      --ties;
+    }
+    idx[kept ? front++ : back++] = static_cast<Eigen::Index>(j);
+  }
   return idx;
 }
 
+// Girard / Combastel: the removed generators' interval hull, radii rounded up (so the box
+// contains them in exact arithmetic). Throws if a radius overflows.
+Eigen::VectorXd removed_box(const Eigen::MatrixXd& G, const std::vector<Eigen::Index>& idx, Eigen::Index keep) {
+  Eigen::VectorXd s(G.rows());
+  const auto removed = static_cast<std::size_t>(keep);
+  {
+    RoundUpward up;
+    detail::kernels::abs_row_sums_of(G.data(), G.rows(), idx.data() + removed,
+                                     static_cast<Eigen::Index>(idx.size() - removed), s.data());
+  }
+  // The kept columns and the center are those of a valid zonotope; only the box can overflow.
+  detail::require_finite(s, "reduce_order: enclosing box");
+  return s;
+}
+
 }  // namespace
+
+Zonotope reduce_order(Zonotope&& z, double order, ReductionMethod method) {
+  if (method == ReductionMethod::Pca) return reduce_order(static_cast<const Zonotope&>(z), order, method);
+  if (!(order >= 1)) detail::fail(fmt::format("reduce_order: expected order >= 1, got {}", order));
+  const Eigen::Index n = z.dim(), m = z.num_generators();
+  const double cap = std::floor(order * static_cast<double>(n));
+  if (static_cast<double>(m) <= cap) return std::move(z);
+  const Eigen::Index keep = static_cast<Eigen::Index>(cap) - n;
+  const std::vector<Eigen::Index>& idx = top_generators(z.generators(), keep, method);
+  const Eigen::VectorXd s = removed_box(z.generators(), idx, keep);
+  auto [c, g] = std::move(z).take();
+  // Compact the kept columns to the front: idx[0..keep) is increasing, so idx[k] >= k and each
+  // source column is read before anything overwrites it.
+  for (Eigen::Index k = 0; k < keep; ++k) {
+    const Eigen::Index from = idx[static_cast<std::size_t>(k)];
+    if (from != k) g.col(k) = g.col(from);
+  }
+  Eigen::Index nonzero = 0;
+  for (Eigen::Index i = 0; i < n; ++i) nonzero += (s(i) != 0);
+  g.conservativeResize(Eigen::NoChange, keep + nonzero);
+  for (Eigen::Index i = 0, j = keep; i < n; ++i)
+    if (s(i) != 0) {
+      g.col(j).setZero();
+      g(i, j++) = s(i);
+    }
+  return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
+}
 
 Zonotope reduce_order(const Zonotope& z, double order, ReductionMethod method) {
   if (!(order >= 1)) detail::fail(fmt::format("reduce_order: expected order >= 1, got {}", order));
@@ -81,19 +130,14 @@ Zonotope reduce_order(const Zonotope& z, double order, ReductionMethod method) {
     return Zonotope(z.center(), std::move(out));
   }
 
-  // Girard / Combastel: the removed generators' interval hull, radii rounded up.
-  Eigen::VectorXd s = Eigen::VectorXd::Zero(n);
-  {
-    RoundUpward up;
-    for (auto it = removed_begin; it != idx.end(); ++it) s += G.col(*it).cwiseAbs();
-  }
+  const Eigen::VectorXd s = removed_box(G, idx, keep);
   Eigen::Index nonzero = 0;
   for (Eigen::Index i = 0; i < n; ++i) nonzero += (s(i) != 0);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, keep + nonzero);
   for (Eigen::Index k = 0; k < keep; ++k) out.col(k) = G.col(idx[static_cast<std::size_t>(k)]);
   for (Eigen::Index i = 0, j = keep; i < n; ++i)
     if (s(i) != 0) out(i, j++) = s(i);
-  return Zonotope(z.center(), std::move(out));
+  return Zonotope(z.center(), std::move(out), detail::Unchecked{});
 }
 
 }  // namespace switchyard

@@ -22,5 +22,8 @@ enum class ReductionMethod {
 /// holds in exact arithmetic for Girard and Combastel; for Pca the rotation is in double.
 /// Precondition: order >= 1 (std::invalid_argument otherwise).
 Zonotope reduce_order(const Zonotope& z, double order, ReductionMethod method = ReductionMethod::Girard);
+/// The same, reusing the storage of a temporary `z` (Girard and Combastel compact the kept
+/// generators in place); the result is identical.
+Zonotope reduce_order(Zonotope&& z, double order, ReductionMethod method = ReductionMethod::Girard);
 
 }  // namespace switchyard
