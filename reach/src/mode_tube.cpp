@@ -452,11 +452,6 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   const Eigen::MatrixXd& F1 = remainders.first;
   const Eigen::MatrixXd& F2 = remainders.second;
   const SegmentFactors sf = segment_factors(A, ei.phi, F1, F2, delta);
-  const Eigen::MatrixXd absPhiStep = [&] {
-    RoundUpward up;
-    return (ei.phi.mid.cwiseAbs() + ei.phi.rad).eval();
-  }();
-  (void)absPhiStep;
   // Disturbance pieces (and their interval-hull merges for steps that straddle a boundary).
   const auto& pieces = mode.dynamics.disturbance;
   const Eigen::MatrixXd& B = mode.dynamics.B;
@@ -489,24 +484,44 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
 
   // --- Φ(t_k): anchors every kStride steps, short chains in between -------------------------
   constexpr int kStride = 16;
-  std::vector<MatrixEnclosure> chain;  // Φ(j δ), j = 0..kStride
-  chain.push_back({Eigen::MatrixXd::Identity(k, k), Eigen::MatrixXd::Zero(k, k)});
-  auto mul_enc = [&](const MatrixEnclosure& X, const MatrixEnclosure& Y) {
-    MatrixEnclosure Z{X.mid * Y.mid, Eigen::MatrixXd()};
-    const Eigen::MatrixXd ax = X.mid.cwiseAbs(), ay = Y.mid.cwiseAbs();
+  // Products of enclosures: [Xm ± Xr][Ym ± Yr] ⊆ fl(Xm Ym) ± (|Xm| (Yr + γ_k |Ym|) + Xr (|Ym| + Yr)),
+  // γ_k covering the rounding of fl(Xm Ym) in any summation order. The right factors (the
+  // chain Φ(jδ), reused every step) and the left factor (the anchor, fixed for kStride steps)
+  // carry those sums precomputed. The k x k products (k = the state dimension, small) are
+  // coefficient-based (lazyProduct): no packing as in Eigen's blocked GEMM; under RoundUpward
+  // every entry of a product of nonnegative matrices is an upper bound.
+  struct Factor {
+    MatrixEnclosure enc;
+    Eigen::MatrixXd abs_mid;          // |mid|
+    Eigen::MatrixXd abs_plus_rad;     // |mid| + rad, rounded up
+    Eigen::MatrixXd rad_plus_gamma;   // rad + γ_k |mid|, rounded up
+  };
+  auto factor = [&](MatrixEnclosure e) {
+    Factor f{std::move(e), Eigen::MatrixXd(), Eigen::MatrixXd(), Eigen::MatrixXd()};
+    f.abs_mid = f.enc.mid.cwiseAbs();
     RoundUpward up;
-    Z.rad = ax * Y.rad + X.rad * (ay + Y.rad) + (ax * ay) * gamma_n(k);
+    f.abs_plus_rad = f.abs_mid + f.enc.rad;
+    f.rad_plus_gamma = f.enc.rad + f.abs_mid * gamma_n(k);
+    return f;
+  };
+  auto mul_enc = [&](const Factor& X, const Factor& Y) {
+    MatrixEnclosure Z{X.enc.mid.lazyProduct(Y.enc.mid), Eigen::MatrixXd()};
+    RoundUpward up;
+    Z.rad = X.abs_mid.lazyProduct(Y.rad_plus_gamma) + X.enc.rad.lazyProduct(Y.abs_plus_rad);
     Z.rad.array() += detail::underflow_pad(k);
     return Z;
   };
-  for (int j = 1; j <= kStride; ++j) chain.push_back(mul_enc(chain.back(), ei.phi));
-  const MatrixEnclosure phi_stride = expm_enclosure(A, kStride * delta);
-  MatrixEnclosure anchor = chain[0];
+  std::vector<Factor> chain;  // Φ(j δ), j = 0..kStride
+  chain.push_back(factor({Eigen::MatrixXd::Identity(k, k), Eigen::MatrixXd::Zero(k, k)}));
+  const Factor phi_delta = factor(ei.phi);
+  for (int j = 1; j <= kStride; ++j) chain.push_back(factor(mul_enc(chain.back(), phi_delta)));
+  const Factor phi_stride = factor(expm_enclosure(A, kStride * delta));
+  Factor anchor = chain[0];
 
   const auto K_max = static_cast<std::size_t>(std::ceil(opt.horizon / delta - 1e-9));
   tube.times.reserve(std::min<std::size_t>(K_max + 1, 100000));
   tube.times.push_back(0.0);
-  tube.phi.push_back(chain[0]);
+  tube.phi.push_back(chain[0].enc);
   tube.v_center.push_back(Eigen::VectorXd::Zero(k));
   tube.v_generators.push_back(Eigen::MatrixXd::Zero(k, 0));
 
@@ -516,6 +531,7 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   Eigen::VectorXd prev_hull = Eigen::VectorXd::Zero(k);
   // Workspace (no allocation inside the loop except the stored sets).
   Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k);
+  Eigen::MatrixXd abs_pk(k, k);
   struct Run {
     std::size_t a, b;
     const InputStep* in;
@@ -537,8 +553,8 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       MatrixEnclosure next = mul_enc(anchor, phi_stride);
       const double tol = 1e-12 * (1.0 + next.mid.cwiseAbs().maxCoeff());
       if (next.rad.maxCoeff() > tol) next = expm_enclosure(A, t1);
-      anchor = next;
-      tube.phi.push_back(anchor);
+      anchor = factor(std::move(next));
+      tube.phi.push_back(anchor.enc);
     } else {
       tube.phi.push_back(mul_enc(anchor, chain[static_cast<std::size_t>(j)]));
     }
@@ -563,7 +579,8 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       vseg.noalias() = sf.D * vabs;  // Φ(τ) V_k ⊆ V_k ⊕ box(sup|Φ(τ) − I| |V_k|)
       if (in) vseg += in->seg;
       vseg *= (1.0 + 4.0 * gamma_n(k));
-      pextra = (Pk.mid.cwiseAbs() + Pk.rad) * sf.H + Pk.rad.cwiseMax(Pk1.rad);
+      abs_pk = Pk.mid.cwiseAbs() + Pk.rad;  // ≥ |Φ| over the enclosure
+      pextra = abs_pk.lazyProduct(sf.H) + Pk.rad.cwiseMax(Pk1.rad);
     }
     // V(t_{N+1}) = Σ_{i≤N} Φ((N−i)δ) u_i, u_i ∈ U_i = V_δ(W on step i) ⊆ c + G β ⊕ box, without
     // wrapping: the steps are grouped in runs [a, b) with the same U (c, G, box). For a run,
@@ -580,7 +597,7 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       {
         RoundUpward up;
         nr = s_rad.back() + PN.rad + nm.cwiseAbs() * kUnitMargin();
-        na = c_abs.back() + (PN.mid.cwiseAbs() + PN.rad);
+        na = c_abs.back() + abs_pk;  // PN is Pk
       }
       s_mid.push_back(std::move(nm));
       s_rad.push_back(std::move(nr));

@@ -12,8 +12,10 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <string>
 
 using namespace switchyard;
@@ -34,10 +36,12 @@ struct Tally {
   BatchMargin batch;  // set per instance by the runner, when available
   long instances = 0, contained = 0, not_contained = 0, unknown = 0, ties = 0;
   long wrong_contained = 0, wrong_not = 0, bad_witness = 0, bad_points = 0;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   void print() const {
-    std::printf("[sets properties] %-34s n=%6ld  Contained %6ld  NotContained %6ld  Unknown %5ld (%.2f%%)  ties %ld  wrong C %ld  wrong NC %ld  bad witness %ld  bad points %ld\n",
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[sets properties] %-34s n=%6ld  Contained %6ld  NotContained %6ld  Unknown %5ld (%.2f%%)  ties %ld  wrong C %ld  wrong NC %ld  bad witness %ld  bad points %ld  (%.1f s)\n",
                 name.c_str(), instances, contained, not_contained, unknown, 100.0 * static_cast<double>(unknown) / static_cast<double>(std::max(1L, instances)),
-                ties, wrong_contained, wrong_not, bad_witness, bad_points);
+                ties, wrong_contained, wrong_not, bad_witness, bad_points, seconds);
     std::fflush(stdout);
   }
   void check() const {
@@ -49,6 +53,22 @@ struct Tally {
     CHECK(not_contained > 0);
   }
 };
+
+// max over the columns x of P of max_k (A x - b)_k, in blocks of points so that A P stays in
+// cache (A may have hundreds of rows: the facets of a 6-D zonotope).
+BatchMargin halfspace_margin(MatrixXd A, VectorXd b) {
+  return [A = std::move(A), b = std::move(b)](const MatrixXd& P) {
+    constexpr Index kBlock = 256;
+    double worst = -std::numeric_limits<double>::infinity();
+    MatrixXd M(A.rows(), kBlock);
+    for (Index c0 = 0; c0 < P.cols(); c0 += kBlock) {
+      const Index w = std::min(kBlock, P.cols() - c0);
+      M.leftCols(w).noalias() = A * P.middleCols(c0, w);
+      worst = std::max(worst, (M.leftCols(w).colwise() - b).maxCoeff());
+    }
+    return worst;
+  };
+}
 
 // Outer set as an oracle: margin(x) <= 0 inside (tolerance applied by the caller).
 using Margin = std::function<long double(const VectorXd&)>;
@@ -176,7 +196,7 @@ void run_zonotope_in_hpolytope(long count, int points) {
     long double worst = -1e300L;
     for (const auto& v : oracle::vertices(z)) worst = std::max(worst, margin(v));
     const long double sc = scale_of(z) * 3;
-    t.batch = [&](const MatrixXd& P) { return ((A * P).colwise() - b).maxCoeff(); };
+    t.batch = halfspace_margin(A, b);
     const Truth truth = worst > kTol * sc ? Truth::Out : (worst < -kTol * sc ? Truth::In : Truth::Tie);
     record(t, contains(h, z), truth, z, margin, zonotope_margin(z), rng, sc, points);
   }
@@ -222,7 +242,7 @@ void run_zonotope_in_zonotope(long count, int points, Index n, const Containment
     const Truth truth = h.contains(inner, kTol);
     auto margin = [&](const VectorXd& x) { return h.margin(x); };
     const auto [HA, Hb] = h.as_double();
-    t.batch = [&, HA = HA, Hb = Hb](const MatrixXd& P) { return ((HA * P).colwise() - Hb).maxCoeff(); };
+    t.batch = halfspace_margin(HA, Hb);
     const Margin inner_margin = inner.num_generators() >= n ? zonotope_margin(inner) : Margin([](const VectorXd&) { return -1.0L; });
     record(t, contains(outer, inner, opt), truth, inner, margin, inner_margin, rng, sc, points);
   }
@@ -247,7 +267,7 @@ void run_box_in_zonotope(long count, int points) {
     const Zonotope bz = to_zonotope(box);
     const long double sc = scale_of(outer) + scale_of(bz);
     const auto [HA, Hb] = h.as_double();
-    t.batch = [&, HA = HA, Hb = Hb](const MatrixXd& P) { return ((HA * P).colwise() - Hb).maxCoeff(); };
+    t.batch = halfspace_margin(HA, Hb);
     auto margin = [&](const VectorXd& x) { return h.margin(x); };
     auto in_box = [&](const VectorXd& x) {
       long double m = -1e300L;
@@ -282,7 +302,7 @@ void run_all(long count, int points) {
   run_zonotope_in_hpolytope(count, points);
   run_zonotope_in_ball(count, points, 2, 8, "Zonotope in Ball (2-D, exact)");
   run_zonotope_in_ball(count, points, 3, 6, "Zonotope in Ball (3-D, vertices)");
-  run_zonotope_in_ball(count / 4, points / 10, 3, 14, "Zonotope in Ball (3-D, sufficient)");
+  run_zonotope_in_ball(count, points / 10, 3, 14, "Zonotope in Ball (3-D, sufficient)");
   const ContainmentOptions facets{};
   ContainmentOptions lp;
   lp.max_facets = 0;
