@@ -10,6 +10,9 @@ if(SWITCHYARD_SANITIZE)
   target_compile_options(switchyard_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(switchyard_flags INTERFACE -fsanitize=address,undefined)
+  # -O1 -g1 (after the build type's flags, so they win): the sanitizer build compiles about
+  # as fast as it runs its tests, and reports keep their file:line.
+  target_compile_options(switchyard_flags INTERFACE -O1 -g1)
   # GCC 12's flow-based warnings misfire on instrumented code inside libstdc++ (<regex>,
   # std::string::assign: "may be used uninitialized", "accessing 9223372036854775810 bytes"),
   # GCC bugs 105562 / 105329. They stay warnings here; the normal build keeps them errors.

@@ -15,8 +15,8 @@ namespace switchyard::detail::kernels {
 
 using Index = std::ptrdiff_t;
 
-/// True when no entry of x[0..n) is NaN or infinite (an exponent test on the bits: exact,
-/// independent of the rounding mode, vectorizable without -ffast-math).
+/// True when no entry of x[0..n) is NaN or infinite. Exact in any rounding mode: the portable
+/// version tests the exponent bits, the AVX one sums x · 0 (±0 for finite x, NaN otherwise).
 bool all_finite(const double* x, Index n);
 
 /// s[i] = Σ_j |G(i, j)| for the n × m column-major G, in the current rounding mode.
