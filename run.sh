@@ -46,7 +46,11 @@ case "$cmd" in
     ;;
   test)
     install_missing; build
-    cmake --build "$BUILD_DIR" -j "$JOBS" --target switchyard_header_checks
+    # Every public header compiles on its own (HEADER_CHECKS=OFF skips it: the CI's sanitizer
+    # build, whose headers are the same).
+    if [ "${HEADER_CHECKS:-ON}" != OFF ]; then
+      cmake --build "$BUILD_DIR" -j "$JOBS" --target switchyard_header_checks
+    fi
     ctest --test-dir "$BUILD_DIR" -LE long --output-on-failure -j "$JOBS"
     ;;
   long)

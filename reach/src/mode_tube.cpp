@@ -115,6 +115,33 @@ struct InputStep {
   Eigen::MatrixXd G;    // Γ B G_W
   Eigen::VectorXd box;  // radius of the remaining error box
   Eigen::VectorXd seg;  // radius of a box enclosing V_τ, τ ∈ [0, δ] (centered at 0)
+  Eigen::VectorXd cabs;  // |c|
+  Eigen::VectorXd gabs;  // |G| 1 + box, rounded up
+};
+
+// The cumulative sums S_n = Σ_{l<n} Φ_l (midpoint and radius) and C_n ≥ Σ_{l<n} |Φ_l|,
+// n = 0..N, k x k each, in one growing block. As thousands of separate small matrices they
+// made glibc return the freed heap to the system after every tube and fault it in again for
+// the next (page faults were 80 % of a tube's time).
+class CumulativeSums {
+ public:
+  explicit CumulativeSums(Eigen::Index k) : k_(k) {}
+  std::size_t size() const { return data_.size() / (3 * kk()); }
+  Eigen::Map<const Eigen::MatrixXd> mid(std::size_t n) const { return at(n, 0); }
+  Eigen::Map<const Eigen::MatrixXd> rad(std::size_t n) const { return at(n, 1); }
+  Eigen::Map<const Eigen::MatrixXd> abs(std::size_t n) const { return at(n, 2); }
+  /// Appends S_{N+1} (mid, rad) and C_{N+1}; invalidates the maps returned before.
+  void push(const Eigen::MatrixXd& m, const Eigen::MatrixXd& r, const Eigen::MatrixXd& a) {
+    for (const Eigen::MatrixXd* x : {&m, &r, &a}) data_.insert(data_.end(), x->data(), x->data() + kk());
+  }
+
+ private:
+  std::size_t kk() const { return static_cast<std::size_t>(k_ * k_); }
+  Eigen::Map<const Eigen::MatrixXd> at(std::size_t n, std::size_t which) const {
+    return Eigen::Map<const Eigen::MatrixXd>(data_.data() + (3 * n + which) * kk(), k_, k_);
+  }
+  Eigen::Index k_;
+  std::vector<double> data_;
 };
 
 InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const ExpAndIntegral& ei,
@@ -155,6 +182,11 @@ InputStep make_input_step(const Eigen::MatrixXd& B, const Zonotope& W, const Exp
     s.box = t1 + t2 + t3 + t4 * delta;
     s.seg = t5 * (1.0 + 4.0 * gamma_n(k));
     s.box.array() += detail::underflow_pad(k);
+  }
+  s.cabs = s.c.cwiseAbs();
+  {
+    RoundUpward up;
+    s.gabs = abs_hull(Eigen::VectorXd::Zero(k), s.G) + s.box;
   }
   return s;
 }
@@ -531,14 +563,19 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   Eigen::VectorXd prev_hull = Eigen::VectorXd::Zero(k);
   // Workspace (no allocation inside the loop except the stored sets).
   Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k);
-  Eigen::MatrixXd abs_pk(k, k);
+  Eigen::MatrixXd abs_pk(k, k), rw_mm(k, k), rw_mr(k, k), rw_cd(k, k);
+  Eigen::VectorXd rw_mc(k), rw_v(k), csum_abs(k);
   struct Run {
     std::size_t a, b;
     const InputStep* in;
   };
   std::vector<Run> runs;
-  std::vector<Eigen::MatrixXd> s_mid{Eigen::MatrixXd::Zero(k, k)}, s_rad{Eigen::MatrixXd::Zero(k, k)},
-      c_abs{Eigen::MatrixXd::Zero(k, k)};
+  CumulativeSums sums(k);
+  {
+    const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(k, k);
+    sums.push(zero, zero, zero);
+  }
+  Eigen::MatrixXd rw_nm(k, k), rw_nr(k, k), rw_na(k, k);
   tube.phi.reserve(std::min<std::size_t>(K_max + 1, 1000000));
   tube.v_center.reserve(tube.phi.capacity());
   tube.v_generators.reserve(tube.phi.capacity());
@@ -592,16 +629,14 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     // loops); this is the interval hull of the exact sum up to the rounding slack.
     {
       const MatrixEnclosure& PN = tube.phi[step];
-      Eigen::MatrixXd nm = s_mid.back() + PN.mid;
-      Eigen::MatrixXd nr, na;
+      const std::size_t last = sums.size() - 1;
+      rw_nm = sums.mid(last) + PN.mid;
       {
         RoundUpward up;
-        nr = s_rad.back() + PN.rad + nm.cwiseAbs() * kUnitMargin();
-        na = c_abs.back() + abs_pk;  // PN is Pk
+        rw_nr = sums.rad(last) + PN.rad + rw_nm.cwiseAbs() * kUnitMargin();
+        rw_na = sums.abs(last) + abs_pk;  // PN is Pk
       }
-      s_mid.push_back(std::move(nm));
-      s_rad.push_back(std::move(nr));
-      c_abs.push_back(std::move(na));
+      sums.push(rw_nm, rw_nr, rw_na);
     }
     if (in) {
       if (runs.empty() || runs.back().in != in) runs.push_back({step, step + 1, in});
@@ -611,21 +646,23 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     nc.setZero();
     box.setZero();
     {
-      Eigen::VectorXd csum_abs = Eigen::VectorXd::Zero(k);
+      // Workspace (rw_*) allocated once; the products go straight into box (noalias).
+      csum_abs.setZero();
       for (const auto& r : runs) {
         const std::size_t n1 = N1 - r.a, n2 = N1 - r.b;
-        const Eigen::MatrixXd Mm = s_mid[n1] - s_mid[n2];
-        const Eigen::VectorXd mc = Mm * r.in->c;
-        nc += mc;
+        rw_mm = sums.mid(n1) - sums.mid(n2);
+        rw_mc.noalias() = rw_mm * r.in->c;  // round to nearest: γ_k |Mm| |c| below covers it
+        nc += rw_mc;
         RoundUpward up;
-        const Eigen::MatrixXd Mr = s_rad[n1] + s_rad[n2] + (s_mid[n1].cwiseAbs() + s_mid[n2].cwiseAbs()) * kUnitMargin();
-        const Eigen::VectorXd cabs = r.in->c.cwiseAbs();
-        const Eigen::VectorXd gabs = abs_hull(Eigen::VectorXd::Zero(k), r.in->G) + r.in->box;
+        rw_mr = sums.rad(n1) + sums.rad(n2) + (sums.mid(n1).cwiseAbs() + sums.mid(n2).cwiseAbs()) * kUnitMargin();
         // Σ_{l=n2}^{n1−1} |Φ_l| ≤ C_{n1} − C_{n2} + slack for the rounding of the partial sums
         const double slack = 4.0 * static_cast<double>(n1 + 1) * detail::kUnit + 1e-15;
-        const Eigen::MatrixXd Cd = (c_abs[n1] - c_abs[n2]) + c_abs[n1] * slack;
-        box += Mr * cabs + (Mm.cwiseAbs() * cabs) * gamma_n(k) + Cd * gabs;
-        csum_abs += nc.cwiseAbs() + mc.cwiseAbs();
+        rw_cd = (sums.abs(n1) - sums.abs(n2)) + sums.abs(n1) * slack;
+        box.noalias() += rw_mr * r.in->cabs;
+        rw_v.noalias() = rw_mm.cwiseAbs() * r.in->cabs;
+        box += rw_v * gamma_n(k);
+        box.noalias() += rw_cd * r.in->gabs;
+        csum_abs += nc.cwiseAbs() + rw_mc.cwiseAbs();
       }
       RoundUpward up;
       box += csum_abs * (2.0 * kUnitMargin());
