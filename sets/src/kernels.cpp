@@ -344,25 +344,6 @@ bool detect_avx() {
   return __builtin_cpu_supports("avx") != 0;
 }
 #else
-// x · 0 is ±0 for finite x and NaN for ±∞ and NaN, so the sum of the x · 0 is zero exactly
-// when every entry is finite (in any rounding mode: ±0 + ±0 is ±0, NaN propagates).
-SWITCHYARD_AVX bool all_finite_avx(const double* x, Index n) {
-  const __m256d zero = _mm256_setzero_pd();
-  __m256d a0 = zero, a1 = zero;
-  Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_loadu_pd(x + i), zero));
-    a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_loadu_pd(x + i + 4), zero));
-  }
-  for (; i < n; i += 4) {
-    const Index rows = std::min<Index>(4, n - i);
-    a0 = _mm256_add_pd(a0, _mm256_mul_pd(load(x + i, rows, lane_mask(rows)), zero));
-  }
-  // Ordered comparison: false for NaN lanes.
-  const __m256d ok = _mm256_cmp_pd(_mm256_add_pd(a0, a1), zero, _CMP_EQ_OQ);
-  return _mm256_movemask_pd(ok) == 0xF;
-}
-
 bool detect_avx() { return false; }
 #endif
 
