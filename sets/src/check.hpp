@@ -16,14 +16,16 @@ namespace switchyard::detail {
 
 template <class Derived>
 void require_finite(const Eigen::DenseBase<Derived>& m, std::string_view what) {
+  // The fast kernel reads size() doubles from data(): only for contiguous storage (unit inner
+  // stride, no gap between the outer slices); other expressions take Eigen's allFinite.
   bool finite;
-  if constexpr (static_cast<bool>(Derived::Flags & Eigen::DirectAccessBit) &&
-                (Derived::IsVectorAtCompileTime || !static_cast<bool>(Derived::IsRowMajor)))
-    finite = m.derived().outerStride() == m.rows() || m.cols() == 1
-                 ? kernels::all_finite(m.derived().data(), m.size())
-                 : m.allFinite();
-  else
+  if constexpr (static_cast<bool>(Derived::Flags & Eigen::DirectAccessBit)) {
+    const auto& d = m.derived();
+    const bool contiguous = d.innerStride() == 1 && (d.outerSize() <= 1 || d.outerStride() == d.innerSize());
+    finite = contiguous ? kernels::all_finite(d.data(), d.size()) : m.allFinite();
+  } else {
     finite = m.allFinite();
+  }
   if (!finite) fail(fmt::format("{}: expected finite entries (no NaN or infinity)", what));
 }
 

@@ -29,11 +29,10 @@ ContainmentResult make(Verdict v, bool exact, const char* method) {
   return r;
 }
 
-// A small stack buffer for 2 n doubles of scratch; the heap only above 64 dimensions.
+// A small stack buffer for n doubles of scratch; the heap only above 128 dimensions.
 class Scratch {
  public:
   explicit Scratch(Eigen::Index n) {
-    n *= 2;  // room for two partial sums
     if (n > kStack) {
       heap_ = std::make_unique<double[]>(static_cast<std::size_t>(n));
       data_ = heap_.get();

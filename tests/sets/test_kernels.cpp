@@ -3,6 +3,8 @@
 // results to the portable one, and both must agree with a naive long-double evaluation.
 
 #include <switchyard/sets/interval.hpp>
+#include <switchyard/sets/linear_map.hpp>
+#include <switchyard/sets/zonotope.hpp>
 
 #include "../../sets/src/kernels.hpp"
 
@@ -130,4 +132,15 @@ TEST_CASE("kernels: all_finite finds a NaN or infinity at every position") {
         CHECK_FALSE(kernels::portable::all_finite(y.data(), n));
       }
   }
+}
+
+TEST_CASE("kernels: the finite check of a strided view reads only the view") {
+  // linear_map takes M as an Eigen::Ref: a block of a larger matrix has an outer stride larger
+  // than its rows, so the contiguous kernel must not be used on it.
+  Eigen::MatrixXd big = Eigen::MatrixXd::Ones(4, 3);
+  const switchyard::Zonotope z(Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Identity(2, 2));
+  big(3, 0) = std::numeric_limits<double>::quiet_NaN();  // outside the top-left 2 x 2 block
+  CHECK_NOTHROW((void)switchyard::linear_map(big.topLeftCorner(2, 2), z));
+  big(1, 1) = std::numeric_limits<double>::infinity();  // inside it
+  CHECK_THROWS_AS((void)switchyard::linear_map(big.topLeftCorner(2, 2), z), std::invalid_argument);
 }
