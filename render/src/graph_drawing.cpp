@@ -4,7 +4,11 @@
 #include <fmt/format.h>
 #include <gvc.h>
 
+#include <array>
 #include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
 #include <deque>
 #include <map>
 #include <mutex>
@@ -35,6 +39,8 @@ std::mutex& graphviz_mutex() {
 
 std::string inches(double pt) { return fmt::format("{:.4f}", pt / 72.0); }
 
+GraphLayout best_layout(const GraphSpec& spec, const std::map<std::string, int>& index);
+
 }  // namespace
 
 GraphLayout layout_graph(const GraphSpec& spec) {
@@ -53,6 +59,21 @@ GraphLayout layout_graph(const GraphSpec& spec) {
           fmt::format("layout_graph: edge {} -> {} names an unknown node", e.from, e.to));
   if (!(spec.font_size > 0.0)) throw std::invalid_argument("layout_graph: expected font_size > 0");
 
+  return best_layout(spec, index);
+}
+
+namespace {
+
+Eigen::Vector2d bez(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                    const Eigen::Vector2d& d, double t) {
+  const double u = 1.0 - t;
+  return u * u * u * a + 3 * u * u * t * b + 3 * u * t * t * c + t * t * t * d;
+}
+
+/// One dot layout with the cluster labels at `labelloc` ("t", "b") and `labeljust` ("l", "c",
+/// "r"). label_size receives each cluster label's extent (points). Precondition: spec validated.
+GraphLayout layout_with_labels(const GraphSpec& spec, const std::map<std::string, int>& index, const char* labelloc,
+                               const char* labeljust, std::vector<Eigen::Vector2d>& label_size) {
   const double fs = spec.font_size;
   GraphLayout out;
   out.font_size = fs;
@@ -71,7 +92,8 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   agattr(g, AGRAPH, cs("fontname"), cs("Helvetica"));
   agattr(g, AGRAPH, cs("fontsize"), cs(fmt::format("{:.2f}", fs * 1.15)));
   agattr(g, AGRAPH, cs("label"), cs(""));
-  agattr(g, AGRAPH, cs("labeljust"), cs("c"));
+  agattr(g, AGRAPH, cs("labeljust"), cs(labeljust));
+  agattr(g, AGRAPH, cs("labelloc"), cs(labelloc));
   agattr(g, AGNODE, cs("shape"), cs("ellipse"));
   agattr(g, AGNODE, cs("fixedsize"), cs("true"));
   agattr(g, AGNODE, cs("width"), cs("0.75"));
@@ -105,7 +127,7 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   std::vector<Agedge_t*> edges;
   for (std::size_t i = 0; i < spec.edges.size(); ++i) {
     const GraphEdge& e = spec.edges[i];
-    Agedge_t* ae = agedge(g, nodes[static_cast<std::size_t>(index[e.from])], nodes[static_cast<std::size_t>(index[e.to])],
+    Agedge_t* ae = agedge(g, nodes[static_cast<std::size_t>(index.at(e.from))], nodes[static_cast<std::size_t>(index.at(e.to))],
                           cs(fmt::format("e{}", i)), 1);
     if (!e.label.empty()) agsafeset(ae, cs("label"), cs(plain_text(e.label)), cs(""));
     if (!e.directed) agsafeset(ae, cs("dir"), cs("none"), cs(""));
@@ -136,6 +158,7 @@ GraphLayout layout_graph(const GraphSpec& spec) {
     cl.hi = pt(b.UR);
     const textlabel_t* lab = GD_label(subs[c]);
     cl.label_at = lab != nullptr ? pt(lab->pos) : Eigen::Vector2d(0.5 * (cl.lo.x() + cl.hi.x()), cl.hi.y() - fs);
+    label_size.push_back(lab != nullptr ? Eigen::Vector2d(lab->dimen.x, lab->dimen.y) : Eigen::Vector2d::Zero());
     cl.label = spec.clusters[c].label;
     out.clusters.push_back(std::move(cl));
   }
@@ -143,8 +166,8 @@ GraphLayout layout_graph(const GraphSpec& spec) {
     GraphLayout::Edge e;
     e.kind = spec.edges[i].kind;
     e.label = spec.edges[i].label;
-    e.from = index[spec.edges[i].from];
-    e.to = index[spec.edges[i].to];
+    e.from = index.at(spec.edges[i].from);
+    e.to = index.at(spec.edges[i].to);
     const splines* spl = ED_spl(edges[i]);
     if (spl != nullptr) {
       for (int k = 0; k < spl->size; ++k) {
@@ -168,12 +191,46 @@ GraphLayout layout_graph(const GraphSpec& spec) {
   return out;
 }
 
-namespace {
+/// How many edges run through a cluster label (sampled along each spline).
+int label_crossings(const GraphLayout& L, const std::vector<Eigen::Vector2d>& label_size) {
+  int crossings = 0;
+  for (const auto& e : L.edges) {
+    for (std::size_t c = 0; c < L.clusters.size(); ++c) {
+      const Eigen::Vector2d half = 0.5 * label_size[c] + Eigen::Vector2d::Constant(2.0);
+      const Eigen::Vector2d at = L.clusters[c].label_at;
+      bool hit = false;
+      for (std::size_t k = 0; k + 3 < e.bezier.size() && !hit; k += 3)
+        for (int j = 0; j <= 16 && !hit; ++j) {
+          const Eigen::Vector2d p = bez(e.bezier[k], e.bezier[k + 1], e.bezier[k + 2], e.bezier[k + 3], j / 16.0);
+          hit = ((p - at).cwiseAbs().array() <= half.array()).all();
+        }
+      crossings += hit ? 1 : 0;
+    }
+  }
+  return crossings;
+}
 
-Eigen::Vector2d bez(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    const Eigen::Vector2d& d, double t) {
-  const double u = 1.0 - t;
-  return u * u * u * a + 3 * u * u * t * b + 3 * u * t * t * c + t * t * t * d;
+/// dot routes edges between clusters across the clusters' borders wherever it likes and does
+/// not treat the cluster labels as obstacles; an edge through a label reads as if it passed
+/// through a node. Try the label placements and keep the first with the fewest crossings
+/// (small graphs only: each try is a full layout).
+GraphLayout best_layout(const GraphSpec& spec, const std::map<std::string, int>& index) {
+  constexpr std::array<std::pair<const char*, const char*>, 6> placements{
+      {{"t", "c"}, {"b", "c"}, {"t", "l"}, {"t", "r"}, {"b", "l"}, {"b", "r"}}};
+  const std::size_t tries = spec.clusters.empty() || spec.nodes.size() > 300 ? 1 : placements.size();
+  GraphLayout best;
+  int best_crossings = std::numeric_limits<int>::max();
+  for (std::size_t k = 0; k < tries; ++k) {
+    std::vector<Eigen::Vector2d> label_size;
+    GraphLayout L = layout_with_labels(spec, index, placements[k].first, placements[k].second, label_size);
+    const int crossings = label_crossings(L, label_size);
+    if (crossings < best_crossings) {
+      best_crossings = crossings;
+      best = std::move(L);
+    }
+    if (best_crossings == 0) break;
+  }
+  return best;
 }
 
 }  // namespace

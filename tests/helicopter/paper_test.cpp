@@ -1,7 +1,10 @@
 // End-to-end checks of the paper's Section 5 on the helicopter: every number is computed.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <random>
 #include <set>
+#include <utility>
 
 #include <switchyard/graph/consistent_graph.hpp>
 #include <switchyard/graph/library.hpp>
@@ -41,28 +44,7 @@ TEST_CASE("helicopter: every mode has a proven remainder fixed point and satisfi
   CHECK(r.modes[3].mode.name == "descend");
 }
 
-// Holds whatever the remaining gap: nothing beyond the paper's list is built, and a listed pair
-// that is missing is undecided, never proven inconsistent (that would contradict the paper).
-TEST_CASE("helicopter: every computed transition is one of the paper's; missing ones are Unknown") {
-  const auto& r = results();
-  REQUIRE(!r.library.modes.empty());
-  const auto& g = r.built.graph;
-  std::set<std::pair<int, int>> want;
-  for (const auto& p : paper_transitions()) want.insert(p);
-  for (const auto& t : g.transitions) CHECK(want.count({static_cast<int>(t.from), static_cast<int>(t.to)}) == 1);
-  for (const auto& [i, j] : want) {
-    if (g.transition(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)) != nullptr) continue;
-    const graph::Rejection* rej = g.rejection(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-    REQUIRE(rej != nullptr);
-    CAPTURE(i);
-    CAPTURE(j);
-    CHECK(rej->kind == graph::RejectionKind::Unknown);
-  }
-}
-
-// may_fail: (ascend, descend) and (descend, ascend) are still Unknown (see docs/helicopter.md,
-// "Status"); the case runs and prints what differs.
-TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each absent pair has its reason" * doctest::may_fail()) {
+TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each absent pair has its reason") {
   const auto& r = results();
   REQUIRE(!r.library.modes.empty());
   const auto& g = r.built.graph;
@@ -91,6 +73,70 @@ TEST_CASE("helicopter: the consistent transitions are the paper's ten, and each 
   CHECK(!t12->from_refs.is_bounded(0));
   CHECK(t12->to_refs.lower()(0) == -3.0);
   CHECK(t12->to_refs.upper()(1) == 3.0);
+}
+
+// An oracle independent of the tubes: the nonlinear plant, simulated from states of S_i (its
+// closure's extreme points just inside, and random ones) with the references at the corners of
+// the computed R_i^ij x R_j^ij. (ascend, descend) and (descend, ascend) have the thinnest margin:
+// X_3, X_4 allow v_x > 1 against S_3, S_4's v_x > 1.5, and S_in's attitude error brakes v_x.
+TEST_CASE("helicopter: (ascend, descend) and (descend, ascend) hold on the nonlinear plant from S_i") {
+  const auto& r = results();
+  REQUIRE(!r.library.modes.empty());
+  const auto& g = r.built.graph;
+  const Parameters params;
+  const double in = 0.2 * (1.0 - 1e-6);  // just inside the open S_in
+  // The attitude error that brakes v_x most (found by sampling the sphere of S_in).
+  const Eigen::Vector4d worst = Eigen::Vector4d(0.994, -0.005, -0.041, 0.102).normalized();
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const auto& [from, to] : {std::pair{ModeKind::Ascend, ModeKind::Descend}, std::pair{ModeKind::Descend, ModeKind::Ascend}}) {
+    const auto i = static_cast<std::uint32_t>(from);
+    const auto j = static_cast<std::uint32_t>(to);
+    const graph::Transition* t = g.transition(i, j);
+    REQUIRE(t != nullptr);
+    // S_3: v_z in (-3.5, 0.5); S_4: v_z in (-0.5, 3.5). The states already in S_j switch at once.
+    const double vz_lo = from == ModeKind::Ascend ? -3.5 : -0.5;
+    const double vz_hi = from == ModeKind::Ascend ? 0.5 : 3.5;
+    const double vz_edge = from == ModeKind::Ascend ? -0.5 - 1e-6 : 0.5 + 1e-6;  // just outside S_j
+    std::size_t runs = 0;
+    for (int corner = 0; corner < 4; ++corner) {
+      const Eigen::Vector2d ri((corner & 1) ? t->from_refs.upper()(0) : t->from_refs.lower()(0),
+                               (corner & 2) ? t->from_refs.upper()(1) : t->from_refs.lower()(1));
+      const Eigen::Vector2d rj((corner & 1) ? t->to_refs.lower()(0) : t->to_refs.upper()(0),
+                               (corner & 2) ? t->to_refs.lower()(1) : t->to_refs.upper()(1));
+      for (int k = 0; k < 48; ++k) {
+        Eigen::Vector4d dir = worst;
+        double vx = 1.5 + 1e-6;
+        double vz = vz_edge;
+        double radius = in;
+        if (k > 0) {
+          for (int d = 0; d < 4; ++d) dir(d) = normal(gen);
+          dir.normalize();
+          vx = 1.5 + 1e-6 + (k % 2 == 0 ? 0.0 : 3.0 * unit(gen));
+          vz = vz_lo + 1e-6 + (vz_hi - vz_lo - 2e-6) * unit(gen);
+          radius = k % 3 == 0 ? in * std::cbrt(unit(gen)) : in;
+        }
+        const Eigen::Vector4d dev = radius * dir;
+        Eigen::VectorXd x0 = Eigen::VectorXd::Zero(kStateDim);
+        x0(VX) = vx;
+        x0(VZ) = vz;
+        x0(THETA) = dev(0);
+        x0(OMEGA) = dev(1);
+        x0(THRUST) = params.m * params.g + dev(2);
+        x0(TILT) = dev(3);
+        const NonlinearRun run = simulate_sequence(r.modes, {{from, ri}, {to, rj}}, x0);
+        CAPTURE(mode_name(from));
+        CAPTURE(ri.transpose());
+        CAPTURE(rj.transpose());
+        CAPTURE(x0.transpose());
+        INFO(run.result.message);
+        CHECK(run.reached_last);
+        ++runs;
+      }
+    }
+    CHECK(runs == 192);
+  }
 }
 
 TEST_CASE("helicopter: the takeoff plan is q1 -> q2 -> q3 and accepts the paper's references") {
@@ -148,6 +194,17 @@ TEST_CASE("helicopter: the library round-trips through the TOML format and the c
     for (std::size_t i = 0; i < 4; ++i) {
       CHECK(file.modes[i].name == r.library.modes[i].name);
       CHECK(file.modes[i].dynamics.A.isApprox(r.library.modes[i].dynamics.A));
+      // The remainder pieces are results of the fixed point: a file written before a change
+      // of the controllers or of reach's tube would carry stale bounds.
+      const auto& fd = file.modes[i].dynamics.disturbance;
+      const auto& cd = r.library.modes[i].dynamics.disturbance;
+      REQUIRE(fd.size() == cd.size());
+      for (std::size_t k = 0; k < fd.size(); ++k) {
+        INFO("mode ", file.modes[i].name, ", piece ", k, " (regenerate with switchyard_helicopter_tool write-library)");
+        CHECK(fd[k].until == cd[k].until);
+        CHECK(fd[k].set.center().isApprox(cd[k].set.center(), 1e-9));
+        CHECK(fd[k].set.generators().isApprox(cd[k].set.generators(), 1e-9));
+      }
     }
   }
 }

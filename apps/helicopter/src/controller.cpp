@@ -93,7 +93,8 @@ std::vector<std::complex<double>> outer_poles(ModeKind kind, const Design& d) {
 
 void check_design(const Design& d) {
   const bool ok = d.hover_omega > 0 && d.hover_zeta > 0 && d.velocity_rate > 0 && d.thrust_rate > 0 &&
-                  d.pitch_rates[0] > 0 && d.pitch_rates[1] > 0 && d.pitch_rates[2] > 0;
+                  d.pitch_rates[0] > 0 && d.pitch_rates[1] > 0 && d.pitch_rates[2] > 0 &&
+                  d.climb_pitch_rates[0] > 0 && d.climb_pitch_rates[1] > 0 && d.climb_pitch_rates[2] > 0;
   if (!ok) throw std::invalid_argument("helicopter::Design: every rate, frequency and damping must be > 0");
 }
 
@@ -101,7 +102,7 @@ void check_design(const Design& d) {
 
 std::vector<std::complex<double>> design_poles(ModeKind kind, const Design& design) {
   std::vector<std::complex<double>> p = outer_poles(kind, design);
-  for (double r : design.pitch_rates) p.emplace_back(-r);
+  for (double r : design.attitude_rates(kind)) p.emplace_back(-r);
   for (const auto& z : outer_poles(kind, design)) p.push_back(z);
   p.emplace_back(-design.thrust_rate);
   return p;
@@ -132,7 +133,7 @@ Controller make_controller(ModeKind kind, const Design& design, const Parameters
     Eigen::VectorXd B = Eigen::VectorXd::Zero(n);
     B(n - 1) = 1.0;
     std::vector<std::complex<double>> roots = outer_poles(kind, design);
-    for (double r : design.pitch_rates) roots.emplace_back(-r);
+    for (double r : design.attitude_rates(kind)) roots.emplace_back(-r);
     const Eigen::RowVectorXd k = ackermann(A, B, roots);
     for (Eigen::Index j = 0; j < n; ++j) c.K(1, idx[static_cast<std::size_t>(j)]) = k(j);
   }

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
         fmt::print("  {}\n  remainder per piece (rows v_x, v_z, theta_ddot):\n", m.report);
         for (std::size_t p = 0; p < m.remainders.size(); ++p) {
           if (p > 6 && p % 6 != 0 && p + 1 != m.remainders.size()) continue;
-          fmt::print("    t < {:>6}: ", m.piece_ends[p]);
+          fmt::print("    t < {:>6.4g}: ", m.piece_ends[p]);
           for (Eigen::Index k = 0; k < m.remainders[p].size(); ++k)
             fmt::print(" [{:.3g}, {:.3g}]", m.remainders[p](k).lower(), m.remainders[p](k).upper());
           fmt::print("\n");

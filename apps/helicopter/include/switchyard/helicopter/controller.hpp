@@ -43,8 +43,20 @@ struct Design {
   double hover_zeta = 0.9;
   /// Cruise / ascend / descend velocity loop: one real pole at -velocity_rate [1/s].
   double velocity_rate = 0.3;
-  /// Inner attitude loop (θ, θ̇, a_M): three real poles at -pitch_rates[k] [1/s].
+  /// Inner attitude loop (θ, θ̇, a_M) of hover and cruise: three real poles at -pitch_rates[k] [1/s].
   std::array<double, 3> pitch_rates = {8.0, 10.0, 12.0};
+  /// The same loop for ascend and descend. Faster, because X_3 and X_4 keep only 0.5 m/s of v_x
+  /// below S_3 and S_4 (v_x > 1 against v_x > 1.5): the attitude error that S_in allows tilts
+  /// the thrust and brakes v_x until this loop removes it. Sampled on the nonlinear plant from
+  /// v_x = 1.5 and the worst direction of S_in, v_x dips to 0.97 (r_x = 2) .. 1.08 (r_x = 4)
+  /// with 8-12 s⁻¹, which leaves nothing for the tube's over-approximation, and to 1.26 .. 1.34
+  /// with 16-24 s⁻¹. Hover and cruise keep the slower loop: their X_i leave 2.5 m/s, and at
+  /// 16-24 s⁻¹ their remainder iteration diverges (docs/helicopter.md).
+  std::array<double, 3> climb_pitch_rates = {16.0, 20.0, 24.0};
+  /// The attitude poles of the mode `kind` (pitch_rates or climb_pitch_rates).
+  const std::array<double, 3>& attitude_rates(ModeKind kind) const {
+    return kind == ModeKind::Ascend || kind == ModeKind::Descend ? climb_pitch_rates : pitch_rates;
+  }
   /// Thrust loop: one real pole at -thrust_rate [1/s].
   double thrust_rate = 10.0;
 };
