@@ -196,7 +196,7 @@ void print_plan(const Out& out, const sg::ConsistentGraph& g, const sg::PlanResu
   std::vector<std::string> seq, subs;
   for (const auto& s : p.steps) seq.push_back(g.modes[s.mode]);
   for (auto s : p.submodes) subs.push_back(g.submode_name(s));
-  out("sequence: {} ({} switches)\n", fmt::join(seq, " -> "), p.switches.size());
+  out("sequence: {} ({} switch{})\n", fmt::join(seq, " -> "), p.switches.size(), p.switches.size() == 1 ? "" : "es");
   if (!subs.empty()) out("submodes: {}\n", fmt::join(subs, " "));
   for (const auto& s : p.steps) out("  r_{} = {}  (allowed: {})\n", g.modes[s.mode], sg::format_vector(s.reference), sg::format_box(s.allowed));
   for (const auto& s : p.switches) out("  switch {} -> {} when {}\n", g.modes[s.from], g.modes[s.to], s.condition);

@@ -102,6 +102,108 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
   return bs;
 }
 
+// The largest v ≥ cur with cur ≤ v such that  c v + d |v − o| ≤ R, given that it holds at cur
+// (−inf when it does not hold at cur, +inf when it holds for every larger v). Round to nearest:
+// a proposal, verified by scan_box.
+double row_threshold_up(double c, double d, double o, double cur, double R) {
+  auto at = [&](double x) { return c * x + d * std::abs(x - o); };
+  if (std::isnan(R) || !(at(cur) <= R)) return -kInf;
+  if (c + d <= 0.0) return kInf;
+  const double v1 = (R + d * o) / (c + d);
+  if (v1 >= o) return v1;
+  return (c - d > 0.0) ? (R - d * o) / (c - d) : cur;
+}
+
+// For one face of the box b (coordinate l of (r_i, r_j), upper side or lower), the position to
+// which it can move outward with the box still inside some time's polytope: the max over
+// samples s of the min of the thresholds of s's entry rows and of the X_i rows of the segments
+// before s, each row being monotone in the face position (term_max of a convex term). Lower
+// faces are handled mirrored (x = −v), so "outward" is always "up". Round to nearest: a
+// proposal for grow, which verifies it with scan_box.
+double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool upper, double horizon) {
+  const Eigen::Index mi = t.mi, mj = t.mj;
+  const bool on_i = l < mi;
+  const Eigen::Index ci = on_i ? l : l - mi;
+  const Eigen::VectorXd& lo = on_i ? b.lo_i : b.lo_j;
+  const Eigen::VectorXd& hi = on_i ? b.hi_i : b.hi_j;
+  const double cur = upper ? hi(ci) : lo(ci);
+  const double fixed = upper ? lo(ci) : hi(ci);
+  auto threshold = [&](const LinearRows& L, Eigen::Index row) {
+    const double* c = L.coef.data() + row * L.coef.cols();
+    double rest = 0.0;
+    for (Eigen::Index q = 0; q < mi; ++q)
+      if (!(on_i && q == ci)) rest += term_max(c[q], c[mi + q], b.lo_i(q), b.hi_i(q), L.ri_origin(q));
+    for (Eigen::Index q = 0; q < mj; ++q)
+      if (on_i || q != ci) rest += term_max(c[2 * mi + q], c[2 * mi + mj + q], b.lo_j(q), b.hi_j(q));
+    const double cl = on_i ? c[ci] : c[2 * mi + ci];
+    const double dl = on_i ? c[mi + ci] : c[2 * mi + mj + ci];
+    const double ol = on_i ? L.ri_origin(ci) : 0.0;
+    const double R = L.rhs(row) - rest;
+    // term_max takes the larger of the two ends: the fixed side must hold as well.
+    if (!(term_max(cl, dl, fixed, fixed, ol) <= R)) return -kInf;
+    return upper ? row_threshold_up(cl, dl, ol, cur, R) : row_threshold_up(-cl, dl, -ol, -cur, R);
+  };
+  const std::size_t K = t.samples;
+  double best = -kInf;      // outward coordinates
+  double x_prefix = kInf;   // min threshold over the X_i rows of segments [0, checked_x)
+  std::size_t checked_x = 0;
+  for (std::size_t s = 0; s < K; ++s) {
+    if (t.times[s] > horizon) break;
+    const std::size_t need = std::max<std::size_t>(s, 1);
+    if (need > K - 1) break;
+    while (checked_x < need) {
+      for (Eigen::Index q = 0; q < t.n_x; ++q)
+        x_prefix = std::min(x_prefix, threshold(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
+      ++checked_x;
+    }
+    if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
+    if (!t.time_ok[s]) continue;
+    double e = kInf;
+    for (Eigen::Index q = 0; q < t.n_in && e > best; ++q)
+      e = std::min(e, threshold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q));
+    best = std::max(best, std::min(e, x_prefix));
+  }
+  return upper ? best : -best;
+}
+
+// Lower bound of min over [lo, hi] (finite) of c·x + d·|x − o| (d >= 0): the convex term is
+// smallest at an end or at the kink. Inside RoundDownward.
+double term_min(double c, double d, double lo, double hi, double o) {
+  auto at = [&](double x) { return c * x + d * std::max(x - o, o - x); };
+  return std::min({at(lo), at(hi), at(std::clamp(o, lo, hi))});
+}
+
+// Whether some point of the (finite) box b might be consistent: a necessary condition, each
+// row on its own. False when, at every sample, some entry row fails at every point of the box,
+// or an X_i row fails everywhere on an earlier segment (row lower bounds in downward
+// rounding, so "fails everywhere" is proven). Then no point test in the box can succeed.
+bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
+  RoundDownward down;
+  auto row_may_hold = [&](const LinearRows& L, Eigen::Index row) {
+    const double* c = L.coef.data() + row * L.coef.cols();
+    const Eigen::Index mi = L.mi, mj = L.mj;
+    double s = 0.0;
+    for (Eigen::Index l = 0; l < mi; ++l) s += term_min(c[l], c[mi + l], b.lo_i(l), b.hi_i(l), L.ri_origin(l));
+    for (Eigen::Index l = 0; l < mj; ++l) s += term_min(c[2 * mi + l], c[2 * mi + mj + l], b.lo_j(l), b.hi_j(l), 0.0);
+    return !(s > L.rhs(row));  // NaN: may hold
+  };
+  const std::size_t K = t.samples;
+  std::size_t checked_x = 0;
+  for (std::size_t s = 0; s < K; ++s) {
+    if (t.times[s] > horizon) return false;
+    const std::size_t need = std::max<std::size_t>(s, 1);
+    if (need > K - 1) return false;
+    for (; checked_x < need; ++checked_x)
+      for (Eigen::Index q = 0; q < t.n_x; ++q)
+        if (!row_may_hold(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
+    if (!t.time_ok[s]) continue;
+    bool all = true;
+    for (Eigen::Index q = 0; q < t.n_in && all; ++q) all = row_may_hold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q);
+    if (all) return true;
+  }
+  return false;
+}
+
 RefBox ref_box(const Box& bi, const Box& bj) { return {bi.lower(), bi.upper(), bj.lower(), bj.upper()}; }
 
 // Shrinks an open reference box to a closed one strictly inside (a tiny relative margin), so
@@ -227,15 +329,6 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       return pa;
     }
   }
-  // 1b. Every pair inconsistent: one initial state leaves X_i before it can enter S_j.
-  if (auto ew = detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper(), 0,
-                                         detail::kExitScanSamples)) {
-    pa.verdict = Consistency::NotConsistent;
-    pa.shape = ProductShape::Empty;
-    pa.witness = ew->x0;
-    pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, ew->reason);
-    return pa;
-  }
   // 2. A grid of reference pairs (unbounded coordinates capped) to find consistent pairs.
   const Eigen::Index dims = mi + mj;
   Eigen::VectorXd glo(dims), ghi(dims);
@@ -254,7 +347,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked
   std::vector<std::size_t> good_entry;
   Eigen::VectorXd p(dims);
-  {
+  // Grid points and the seed below all lie in the capped box: skip both when no point of it
+  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing).
+  const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
+  if (may_enter) {
     RoundUpward up;
     for (std::size_t idx = 0; idx < total; ++idx) {
       std::size_t rem = idx;
@@ -310,7 +406,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         target.push_back(v + (mj > 0 ? to.initial_shift.row(x).dot(rj_mid) : 0.0));
       }
     }
-    if (!rows.empty() && mi > 0) {
+    if (may_enter && !rows.empty() && mi > 0) {
       Eigen::MatrixXd Ei(static_cast<Eigen::Index>(rows.size()), mi);
       Eigen::VectorXd bi(static_cast<Eigen::Index>(rows.size()));
       for (std::size_t q = 0; q < rows.size(); ++q) {
@@ -330,6 +426,17 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     }
   }
   if (good.empty()) {
+    // 2c. Every pair inconsistent: one initial state leaves X_i before it can enter S_j. Tried
+    //     after the grid: a pair with a proven consistent grid point has no such witness, and
+    //     the witness search costs as much as the grid.
+    if (auto ew = detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper(), 0,
+                                           detail::kExitScanSamples)) {
+      pa.verdict = Consistency::NotConsistent;
+      pa.shape = ProductShape::Empty;
+      pa.witness = ew->x0;
+      pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, ew->reason);
+      return pa;
+    }
     pa.verdict = Consistency::Unknown;
     pa.shape = ProductShape::Empty;
     pa.reason = fmt::format("no reference pair of a {}-point grid over R_{} x R_{} was proven consistent", total,
@@ -353,8 +460,11 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     RoundUpward up;
     return scan_box(T, split(lo, hi), horizon).entered;
   };
-  // Grows each face outward by bisection (towards the reference box, or to infinity when the
-  // capped grid touched an unbounded side), keeping the box proven consistent.
+  // Grows each face outward (towards the reference box, or to infinity when the capped grid
+  // touched an unbounded side), keeping the box proven consistent. The rows are monotone in each
+  // face, so face_limit proposes the farthest position in one pass over the table; the proposal
+  // is kept only once scan_box proves it (upward rounding), else a slightly shorter one, else
+  // bisection between the last proven position and the proposal.
   auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
     for (int round = 0; round < 2; ++round)
       for (Eigen::Index l = 0; l < dims; ++l)
@@ -363,18 +473,27 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const double limit = side ? full_hi(l) : full_lo(l);
           if (v == limit) continue;
           const double keep = v;
-          if (std::isinf(limit)) {
-            v = limit;
+          const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon);
+          double far = side ? std::min(limit, proposal) : std::max(limit, proposal);
+          if (!(side ? far > keep : far < keep)) continue;  // no room (or NaN)
+          bool moved = false;
+          if (std::isinf(far)) {
+            v = far;
             if (box_ok(lo, hi)) continue;
-            v = keep;
+            // an unbounded proposal that does not verify: search a finite one below
+            far = keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap;
+            if (std::isinf(limit) == false) far = side ? std::min(far, limit) : std::max(far, limit);
           }
-          double good_v = keep;
-          double bad_v = std::isinf(limit) ? keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap : limit;
-          v = bad_v;
-          if (box_ok(lo, hi)) {
-            continue;  // the whole way is fine
+          for (double f : {1.0, 1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
+            v = keep + (far - keep) * f;
+            if (box_ok(lo, hi)) {
+              moved = true;
+              break;
+            }
           }
-          // Bisection to a relative 1e-9 of the face position (about 30 steps, not 40).
+          if (moved) continue;
+          // Bisection to a relative 1e-9 of the face position between keep (proven) and far.
+          double good_v = keep, bad_v = far;
           for (int it = 0; it < 40 && std::abs(bad_v - good_v) > 1e-9 * std::max(1.0, std::abs(good_v)); ++it) {
             const double mid = 0.5 * (good_v + bad_v);
             v = mid;

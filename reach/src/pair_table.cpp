@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -80,36 +81,73 @@ Eigen::VectorXd abs_t_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {
   return r;
 }
 
+// A row direction a with one non-zero entry λ at m (boxes give λ = ±1).
+struct AxisRow {
+  bool axis = false;
+  Eigen::Index m = 0;
+  double lambda = 0.0;
+};
+AxisRow axis_row(const Eigen::VectorXd& a) {
+  AxisRow w;
+  for (Eigen::Index q = 0; q < a.size(); ++q) {
+    if (a(q) == 0.0) continue;
+    if (w.axis || !std::isfinite(a(q))) return AxisRow{};
+    w = {true, q, a(q)};
+  }
+  return w;
+}
+// Upper bound of sup over the set of λ x_m from the axis supports hi = sup x_m, lo = sup(−x_m)
+// (both upper bounds). For λ = ±1 it is exactly support_upper(Z, ±e_m).
+double axis_support(const Eigen::MatrixXd& hi, const Eigen::MatrixXd& lo, std::size_t s, const AxisRow& w) {
+  const auto c = static_cast<Eigen::Index>(s);
+  if (w.lambda == 1.0) return hi(w.m, c);
+  if (w.lambda == -1.0) return lo(w.m, c);
+  RoundUpward up;
+  return w.lambda > 0 ? w.lambda * hi(w.m, c) : (-w.lambda) * lo(w.m, c);
+}
+
+// Rows written straight into the LinearRows they become (no copy at the end). reserve() with
+// the final count avoids regrowing the coefficient matrix, which for a table of K samples is
+// hundreds of kilobytes (a large allocation: fresh pages on every regrowth).
 struct RowBuilder {
-  Eigen::Index mi, mj;
-  std::vector<double> coef;
-  std::vector<double> rhs;
-  std::vector<char> strict;
+  LinearRows L;
+  Eigen::Index n = 0;
+  RowBuilder(Eigen::Index mi, Eigen::Index mj) {
+    L.mi = mi;
+    L.mj = mj;
+  }
+  void reserve(Eigen::Index rows) {
+    const Eigen::Index w = 2 * L.mi + 2 * L.mj;
+    if (rows <= L.coef.rows()) return;
+    L.coef.conservativeResize(rows, w);
+    L.rhs.conservativeResize(rows);
+    L.strict.reserve(static_cast<std::size_t>(rows));
+  }
   // upper(α r_i + d_i |r_i| + β r_j + d_j |r_j|) <= rhs
   void add(const Eigen::VectorXd& alpha, const Eigen::VectorXd& di, const Eigen::VectorXd& beta,
            const Eigen::VectorXd& dj, double r, bool s) {
-    for (Eigen::Index l = 0; l < mi; ++l) coef.push_back(alpha(l));
-    for (Eigen::Index l = 0; l < mi; ++l) coef.push_back(di(l));
-    for (Eigen::Index l = 0; l < mj; ++l) coef.push_back(beta.size() ? beta(l) : 0.0);
-    for (Eigen::Index l = 0; l < mj; ++l) coef.push_back(dj.size() ? dj(l) : 0.0);
-    rhs.push_back(r);
-    strict.push_back(s ? 1 : 0);
+    if (n == L.coef.rows()) reserve(std::max<Eigen::Index>(8, 2 * n));
+    const Eigen::Index mi = L.mi, mj = L.mj;
+    double* c = L.coef.data() + n * L.coef.cols();
+    for (Eigen::Index l = 0; l < mi; ++l) c[l] = alpha(l);
+    for (Eigen::Index l = 0; l < mi; ++l) c[mi + l] = di(l);
+    for (Eigen::Index l = 0; l < mj; ++l) c[2 * mi + l] = beta.size() ? beta(l) : 0.0;
+    for (Eigen::Index l = 0; l < mj; ++l) c[2 * mi + mj + l] = dj.size() ? dj(l) : 0.0;
+    L.rhs(n) = r;
+    L.strict.push_back(s ? 1 : 0);
+    ++n;
   }
   LinearRows finish(const Eigen::VectorXd& origin = Eigen::VectorXd()) {
-    LinearRows L;
-    L.mi = mi;
-    L.mj = mj;
-    L.ri_origin = origin.size() ? origin : Eigen::VectorXd::Zero(mi);
-    const Eigen::Index w = 2 * mi + 2 * mj;
-    const auto n = static_cast<Eigen::Index>(rhs.size());
-    L.coef = Eigen::Map<RowMatrix>(coef.data(), n, w);
-    L.rhs = Eigen::Map<Eigen::VectorXd>(rhs.data(), n);
-    L.strict = strict;
-    return L;
+    L.ri_origin = origin.size() ? origin : Eigen::VectorXd::Zero(L.mi);
+    if (n != L.coef.rows()) {
+      L.coef.conservativeResize(n, 2 * L.mi + 2 * L.mj);
+      L.rhs.conservativeResize(n);
+    }
+    return std::move(L);
   }
 };
 
-std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
+std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
@@ -159,7 +197,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   if (tube.zero_disturbance_admissible) {
     T->eq_fast = true;
     const TargetRows base = target_rows(from, from.initial_base, from.initial_shift, "S_i", false, 32);
-    RowBuilder eqi{mi, mj, {}, {}, {}}, eqo{mi, mj, {}, {}, {}};
+    RowBuilder eqi(mi, mj), eqo(mi, mj);
     const Eigen::VectorXd zj = Eigen::VectorXd::Zero(mj);
     // a·(offset + E r_i) + ar·r_i <= b  (inner rows of S_i: all hold => inside)
     for (const auto& r : base.inner) {
@@ -196,12 +234,15 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     T->eq_out = eqo.finish();
   }
   const std::size_t K = tube.size();
-  RowBuilder in{mi, mj, {}, {}, {}}, xs{mi, mj, {}, {}, {}}, outs{mi, mj, {}, {}, {}};
+  RowBuilder in(mi, mj), xs(mi, mj), outs(mi, mj);
   const Eigen::VectorXd zi = Eigen::VectorXd::Zero(mi), zj = Eigen::VectorXd::Zero(mj);
   T->n_in = static_cast<Eigen::Index>(tr.inner.size());
   T->n_x = static_cast<Eigen::Index>(xr.inner.size());
   T->n_out = static_cast<Eigen::Index>(tr.outer.size());
   T->time_ok.assign(K, 1);
+  in.reserve(static_cast<Eigen::Index>(K) * T->n_in);
+  xs.reserve(static_cast<Eigen::Index>(K) * T->n_x);
+  outs.reserve(static_cast<Eigen::Index>(K) * T->n_out);
   auto lin_terms = [&](const MatrixEnclosure& M, const Eigen::VectorXd& a, Eigen::VectorXd& alpha, Eigen::VectorXd& di) {
     alpha = M.mid.transpose() * a;
     const Eigen::VectorXd t1 = abs_t_mul(M.rad, a);
@@ -224,12 +265,66 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     for (Eigen::Index l = 0; l < r0.size(); ++l) u += (-c(l)) * r0(l);
     return -(u - rhs);
   };
+  // Targets and constraints made of axis-aligned rows (and no per-time balls) read the tube's
+  // shared AxisSamples instead of building Z(t_k), M(t_k) and the segment sets again.
+  std::vector<AxisRow> in_axis, x_axis, out_axis;
+  bool all_axis = use_axis && tr.balls.empty();
+  for (const auto& r : tr.inner) all_axis = all_axis && (in_axis.emplace_back(axis_row(r.a))).axis;
+  for (const auto& r : xr.inner) all_axis = all_axis && (x_axis.emplace_back(axis_row(r.a))).axis;
+  for (const auto& r : tr.outer) all_axis = all_axis && (out_axis.emplace_back(axis_row((-r.a).eval()))).axis;
+  const AxisSamples* ax = all_axis ? &axis_samples(tube) : nullptr;
   Eigen::VectorXd alpha, di;
-  for (std::size_t s = 0; s < K; ++s) {
-    const Zonotope Z = tube.point_set(s);
+  if (ax) {
+    // The same rows as the general loop below, from the shared AxisSamples and under one
+    // rounding guard (a guard per row cost more than the rows). Every term is rounded upward as
+    // there; α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d_i.
+    RoundUpward up;
+    const double g = gamma_n(tube.k + 1);
+    alpha.resize(mi);
+    di.resize(mi);
+    Eigen::VectorXd beta(mj), dj(mj);
+    // upper(λ e_m·x) <= b  as a row in (r_i, r_j): α r_i + d_i |r_i − r0| + β r_j + d_j |r_j| <= rhs
+    auto add_row = [&](RowBuilder& rb, const MatrixEnclosure& M, const AxisRow& w, double sup, const Row& r, double sign,
+                       bool strict) {
+      const double al = std::abs(w.lambda);
+      for (Eigen::Index l = 0; l < mi; ++l) {
+        alpha(l) = sign * (M.mid(w.m, l) * w.lambda);
+        di(l) = std::abs(M.rad(w.m, l)) * al + (std::abs(M.mid(w.m, l)) * al) * g;
+      }
+      for (Eigen::Index l = 0; l < mj; ++l) {
+        beta(l) = r.ar.size() ? sign * r.ar(l) : 0.0;
+        dj(l) = r.ar.size() ? std::abs(r.ar(l)) * gamma_n(8) : 0.0;
+      }
+      // sign = +1: sup − b; sign = −1 (outer rows): b − low with low = −sup
+      const double rhs = sign > 0 ? -((sup - r.b) + std::abs(r.b) * kUnitMargin())
+                                  : -((r.b + sup) + std::abs(r.b) * kUnitMargin());
+      double u = 0.0;  // the maps act on r_i − r0 (see at_origin)
+      for (Eigen::Index l = 0; l < r0.size(); ++l) u += (-alpha(l)) * r0(l);
+      rb.add(alpha, di, beta, dj, r0.size() ? -(u - rhs) : rhs, strict);
+    };
+    for (std::size_t s = 0; s < K; ++s) {
+      const MatrixEnclosure& M = ax->point_map[s];
+      for (std::size_t q = 0; q < tr.inner.size(); ++q)
+        add_row(in, M, in_axis[q], axis_support(ax->point_hi, ax->point_lo, s, in_axis[q]), tr.inner[q], 1.0,
+                tr.inner[q].strict);
+      if (s + 1 == K) continue;
+      const MatrixEnclosure& Ms = ax->seg_map[s];
+      for (std::size_t q = 0; q < xr.inner.size(); ++q)
+        add_row(xs, Ms, x_axis[q], axis_support(ax->seg_hi, ax->seg_lo, s, x_axis[q]), xr.inner[q], 1.0,
+                xr.inner[q].strict);
+      for (std::size_t q = 0; q < tr.outer.size(); ++q) {
+        const AxisRow w{true, out_axis[q].m, -out_axis[q].lambda};  // the row's own a = λ e_m
+        add_row(outs, Ms, w, axis_support(ax->seg_hi, ax->seg_lo, s, out_axis[q]), tr.outer[q], -1.0, true);
+      }
+    }
+  }
+  std::optional<Zonotope> Z, Zs;
+  for (std::size_t s = 0; s < K && !ax; ++s) {
+    Z = tube.point_set(s);
     const MatrixEnclosure M = tube.point_map(s);
-    for (const auto& r : tr.inner) {
-      const double sup = support_upper(Z, r.a);
+    for (std::size_t q = 0; q < tr.inner.size(); ++q) {
+      const auto& r = tr.inner[q];
+      const double sup = support_upper(*Z, r.a);
       lin_terms(M, r.a, alpha, di);
       double rhs;
       {
@@ -241,10 +336,10 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     for (const auto& b : tr.balls) {
       const auto d = static_cast<Eigen::Index>(b.pos.size());
       Eigen::VectorXd c(d);
-      Eigen::MatrixXd G(d, Z.num_generators());
+      Eigen::MatrixXd G(d, Z->num_generators());
       for (Eigen::Index l = 0; l < d; ++l) {
-        c(l) = Z.center()(b.pos[static_cast<std::size_t>(l)]);
-        G.row(l) = Z.generators().row(b.pos[static_cast<std::size_t>(l)]);
+        c(l) = Z->center()(b.pos[static_cast<std::size_t>(l)]);
+        G.row(l) = Z->generators().row(b.pos[static_cast<std::size_t>(l)]);
       }
       // Sufficient test sup ||z - center|| < radius: the smaller of the triangle inequality and
       // the norm of the interval hull's farthest corner (upward rounding throughout).
@@ -273,10 +368,11 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       if (!(b.strict ? bound < b.radius : bound <= b.radius)) T->time_ok[s] = 0;
     }
     if (s + 1 < K) {
-      const Zonotope Zs = tube.segment_set(s);
+      Zs = tube.segment_set(s);
       const MatrixEnclosure Ms = tube.segment_map(s);
-      for (const auto& r : xr.inner) {
-        const double sup = support_upper(Zs, r.a);
+      for (std::size_t q = 0; q < xr.inner.size(); ++q) {
+        const auto& r = xr.inner[q];
+        const double sup = support_upper(*Zs, r.a);
         lin_terms(Ms, r.a, alpha, di);
         double rhs;
         {
@@ -285,8 +381,10 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
         }
         xs.add(alpha, di, zj, zj, at_origin(rhs, alpha), r.strict);
       }
-      for (const auto& r : tr.outer) {
-        const double low = -support_upper(Zs, (-r.a).eval());  // a lower bound of min over Zs of a·x
+      for (std::size_t q = 0; q < tr.outer.size(); ++q) {
+        const auto& r = tr.outer[q];
+        // a lower bound of min over Zs of a·x
+        const double low = -support_upper(*Zs, (-r.a).eval());
         lin_terms(Ms, r.a, alpha, di);
         double rhs;
         {
@@ -381,6 +479,49 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   return ps;
 }
 
+std::shared_ptr<const PairTable> build_pair_table(const SetpointMode& from, const SetpointMode& to,
+                                                  const ModeTube& tube, bool use_axis) {
+  return build(from, to, tube, use_axis);
+}
+
+const AxisSamples& axis_samples(const ModeTube& tube) {
+  if (!tube.cache) throw std::invalid_argument("consistency: the tube was not computed by mode_tube");
+  TubeCache& c = *tube.cache;
+  std::call_once(c.axis_once, [&] {
+    auto ax = std::make_unique<AxisSamples>();
+    const std::size_t K = tube.size();
+    const Eigen::Index k = tube.k;
+    const auto Kc = static_cast<Eigen::Index>(K);
+    ax->point_hi.resize(k, Kc);
+    ax->point_lo.resize(k, Kc);
+    ax->seg_hi.resize(k, std::max<Eigen::Index>(Kc - 1, 0));
+    ax->seg_lo.resize(k, std::max<Eigen::Index>(Kc - 1, 0));
+    ax->point_map.reserve(K);
+    ax->seg_map.reserve(K);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(k);
+    auto fill = [&](const Zonotope& Z, Eigen::MatrixXd& hi, Eigen::MatrixXd& lo, Eigen::Index col) {
+      for (Eigen::Index m = 0; m < k; ++m) {
+        e(m) = 1.0;
+        hi(m, col) = support_upper(Z, e);
+        e(m) = -1.0;
+        lo(m, col) = support_upper(Z, e);
+        e(m) = 0.0;
+      }
+    };
+    for (std::size_t s = 0; s < K; ++s) {
+      const auto col = static_cast<Eigen::Index>(s);
+      fill(tube.point_set(s), ax->point_hi, ax->point_lo, col);
+      ax->point_map.push_back(tube.point_map(s));
+      if (s + 1 < K) {
+        fill(tube.segment_set(s), ax->seg_hi, ax->seg_lo, col);
+        ax->seg_map.push_back(tube.segment_map(s));
+      }
+    }
+    c.axis = std::move(ax);
+  });
+  return *c.axis;
+}
+
 void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
   if (!tube.cache) return;
   const std::string key = fingerprint(from) + "|" + fingerprint(to);
@@ -419,11 +560,11 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   std::string note;
   if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
                                to.references.upper(), note)) {
-    table = build(from, to, with_initial_base(tube, from, *rest));
+    table = build(from, to, with_initial_base(tube, from, *rest), true);
     table->split = true;
     table->split_note = std::move(note);
   } else {
-    table = build(from, to, tube);
+    table = build(from, to, tube, true);
   }
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));

@@ -69,13 +69,33 @@ struct PairTable {
   std::string split_note;
 };
 
+/// A tube's sets along the coordinate axes, at every sample: what every target with
+/// axis-aligned rows (boxes, the common case in large libraries) needs from the tube. Built once
+/// per tube and shared by all its pairs, instead of rebuilding Z(t_k) and M(t_k) per pair.
+struct AxisSamples {
+  Eigen::MatrixXd point_hi, point_lo;  ///< k × K: support_upper(Z(t_s), ±e_m)
+  Eigen::MatrixXd seg_hi, seg_lo;      ///< k × (K − 1): the same over segment s
+  std::vector<MatrixEnclosure> point_map, seg_map;
+};
+
 struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
+  std::once_flag axis_once;
+  std::unique_ptr<const AxisSamples> axis;
 };
+
+/// The tube's AxisSamples (computed on first use; thread-safe).
+const AxisSamples& axis_samples(const ModeTube& tube);
 
 /// Builds (or fetches from the tube's cache) the table of (from, to). Thread-safe.
 std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube);
+
+/// The table of (from, to) over the whole tube, not cached and without outside_part.
+/// use_axis = false forces the general per-sample path even for axis-aligned rows (a test checks
+/// that both paths give the same rows, bit for bit).
+std::shared_ptr<const PairTable> build_pair_table(const SetpointMode& from, const SetpointMode& to,
+                                                  const ModeTube& tube, bool use_axis);
 
 /// Removes the table of (from, to) from the tube's cache (a graph build uses each once).
 void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube);

@@ -1,0 +1,86 @@
+// The per-pair table: the shared axis path (AxisSamples, one rounding guard) must give the same
+// rows, bit for bit, as the general per-sample path that builds Z(t_k) and the segment sets.
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "../../reach/src/pair_table.hpp"
+#include "helpers.hpp"
+
+using namespace reach_test;
+
+namespace {
+
+// A coupled 3-D mode with 2-D references: S_i moving with r (shift) or fixed, box constraints,
+// a disturbance that changes once.
+SetpointMode coupled_mode(const char* name, std::uint64_t seed, bool moving, Box refs) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  Eigen::MatrixXd A = -0.7 * Eigen::MatrixXd::Identity(3, 3);
+  for (Eigen::Index i = 0; i < 3; ++i)
+    for (Eigen::Index j = 0; j < 3; ++j)
+      if (i != j) A(i, j) = u(gen);
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(3, 2);
+  E(0, 0) = 1.0;
+  E(1, 1) = 1.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  SetpointMode m{.name = name,
+                 .state_names = {"a", "b", "c"},
+                 .references = std::move(refs),
+                 .equilibrium_offset = vec({0.0, 0.0, 0.5}),
+                 .equilibrium_map = E,
+                 .tracked = {0, 1, 2},
+                 .dynamics = {A, Eigen::MatrixXd::Identity(3, 3),
+                              {DisturbancePiece{2.0, Zonotope(Eigen::VectorXd::Zero(3), 0.02 * Eigen::MatrixXd::Identity(3, 3))},
+                               DisturbancePiece{inf, Zonotope(Eigen::VectorXd::Zero(3), 0.005 * Eigen::MatrixXd::Identity(3, 3))}}},
+                 .initial_base = ProductSet(3),
+                 .initial_shift = moving ? E : Eigen::MatrixXd::Zero(3, 2),
+                 .constraints = ProductSet(3)};
+  if (moving) {
+    m.initial_base.add({0, 1}, Box(vec({-0.8, -0.6}), vec({0.8, 0.6}), Boundary::Open));
+  } else {
+    m.initial_base.add({0}, Box(vec({-2.0}), vec({2.0}), Boundary::Open));
+    m.initial_base.add({1}, Box(vec({-1.5}), vec({1.0}), Boundary::Closed));
+  }
+  m.initial_base.add({2}, Box(vec({0.1}), vec({0.9}), Boundary::Open));
+  m.constraints.add({0, 1, 2}, Box(vec({-6.0, -6.0, -3.0}), vec({6.0, 6.0, 4.0}), Boundary::Open));
+  return m;
+}
+
+void check_same(const reach::detail::LinearRows& a, const reach::detail::LinearRows& b) {
+  REQUIRE(a.coef.rows() == b.coef.rows());
+  REQUIRE(a.coef.cols() == b.coef.cols());
+  CHECK(a.coef == b.coef);
+  CHECK(a.rhs == b.rhs);
+  CHECK(a.strict == b.strict);
+  CHECK(a.ri_origin == b.ri_origin);
+}
+
+}  // namespace
+
+TEST_CASE("pair table: the shared axis path gives the general path's rows bit for bit") {
+  const SetpointMode fixed = coupled_mode("fixed", 1, false, Box(vec({-1.0, -1.0}), vec({1.0, 1.0})));
+  const SetpointMode moving = coupled_mode("moving", 2, true, Box(vec({-2.0, -0.5}), vec({2.0, 1.5})));
+  TubeOptions o;
+  o.step = 0.05;
+  o.horizon = 30.0;
+  for (const SetpointMode* from : {&fixed, &moving})
+    for (const SetpointMode* to : {&fixed, &moving}) {
+      CAPTURE(from->name);
+      CAPTURE(to->name);
+      const ModeTube tube = mode_tube(*from, o);
+      REQUIRE(tube.size() > 20);
+      const auto general = reach::detail::build_pair_table(*from, *to, tube, false);
+      CHECK(tube.cache->axis == nullptr);  // the general path did not build the shared samples
+      const auto axis = reach::detail::build_pair_table(*from, *to, tube, true);
+      CHECK(tube.cache->axis != nullptr);  // ... and the axis path did
+      REQUIRE(general->samples == axis->samples);
+      CHECK(general->n_in == axis->n_in);
+      CHECK(general->n_x == axis->n_x);
+      CHECK(general->n_out == axis->n_out);
+      CHECK(general->time_ok == axis->time_ok);
+      check_same(general->in, axis->in);
+      check_same(general->x, axis->x);
+      check_same(general->out, axis->out);
+    }
+}
