@@ -344,13 +344,14 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   if (N > 3 && N % 2 == 0) --N;  // odd: the grid contains the centre of the box
   std::size_t total = 1;
   for (Eigen::Index l = 0; l < dims; ++l) total *= static_cast<std::size_t>(N);
-  std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked
-  std::vector<std::size_t> good_entry;
-  Eigen::VectorXd p(dims);
+  std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked, in grid order
   // Grid points and the seed below all lie in the capped box: skip both when no point of it
-  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing).
+  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing). (Searching
+  // the grid by boxes of points, proving or dropping whole boxes, was tried: on the synthetic
+  // library the box scans cost twice the point tests they saved.)
   const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
   if (may_enter) {
+    Eigen::VectorXd p(dims);
     RoundUpward up;
     for (std::size_t idx = 0; idx < total; ++idx) {
       std::size_t rem = idx;
@@ -360,22 +361,17 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         p(l) = glo(l) + (ghi(l) - glo(l)) * q / static_cast<double>(N - 1);
         p(l) = std::clamp(p(l), glo(l), ghi(l));
       }
-      // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped.
-      const Eigen::VectorXd pi = p.head(mi), pj = p.tail(mj);
-      // (the table's precomputed rows of the equilibrium witness, evaluated upward)
-      bool hopeless = false;
+      // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
+      // (the table's precomputed rows of the equilibrium witness, evaluated upward).
       if (T.eq_fast) {
-        bool inside = true;
-        for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q) inside = detail::row_holds(T.eq_in, q, pi.data(), pj.data());
+        bool inside = true, hopeless = false;
+        for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
+          inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
         for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
-          hopeless = detail::row_holds(T.eq_out, q, pi.data(), pj.data());
+          hopeless = detail::row_holds(T.eq_out, q, p.data(), p.data() + mi);
+        if (hopeless) continue;
       }
-      if (hopeless) continue;
-      const auto ps = detail::scan_point(T, p.data(), p.data() + mi, horizon);
-      if (ps.entered) {
-        good.push_back(p);
-        good_entry.push_back(ps.entry_sample);
-      }
+      if (detail::scan_point(T, p.data(), p.data() + mi, horizon).entered) good.push_back(p);
     }
   }
   // 2b. A seed the grid may miss: r_i placing the equilibrium at the centre of S_j(r_j) (least
@@ -419,10 +415,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       seed << ri, rj_mid;
       RoundUpward up;
       const auto ps = detail::scan_point(T, seed.data(), seed.data() + mi, horizon);
-      if (ps.entered) {
-        good.push_back(seed);
-        good_entry.push_back(ps.entry_sample);
-      }
+      if (ps.entered) good.push_back(seed);
     }
   }
   if (good.empty()) {
@@ -484,7 +477,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
             far = keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap;
             if (std::isinf(limit) == false) far = side ? std::min(far, limit) : std::max(far, limit);
           }
-          for (double f : {1.0, 1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
+          // Not the proposal itself: rows of open sets are strict, and at the threshold they fail.
+          for (double f : {1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
             v = keep + (far - keep) * f;
             if (box_ok(lo, hi)) {
               moved = true;
