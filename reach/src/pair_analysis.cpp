@@ -473,9 +473,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           if (std::isinf(far)) {
             v = far;
             if (box_ok(lo, hi)) continue;
-            // an unbounded proposal that does not verify: search a finite one below
+            // (far is infinite only when the limit is) an unbounded proposal that does not
+            // verify: search a finite one below
             far = keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap;
-            if (std::isinf(limit) == false) far = side ? std::min(far, limit) : std::max(far, limit);
           }
           // Not the proposal itself: rows of open sets are strict, and at the threshold they fail.
           for (double f : {1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
