@@ -44,54 +44,96 @@ std::string dot_id(const std::string& s) {
 
 }  // namespace
 
-std::string graph_json(const ConsistentGraph& g) {
-  json j;
-  j["modes"] = g.modes;
-  json ts = json::array();
-  for (std::size_t t = 0; t < g.transitions.size(); ++t) {
-    const Transition& x = g.transitions[t];
-    ts.push_back({{"from", g.modes[x.from]},
-                  {"to", g.modes[x.to]},
-                  {"from_refs", box(x.from_refs)},
-                  {"to_refs", box(x.to_refs)},
-                  {"entry_time", {x.entry_lower, x.entry_upper}},
-                  {"origin", x.origin == Origin::Paper ? "paper" : "product-cover"},
-                  {"exit_submode", g.submode_name(2 * t)},
-                  {"entry_submode", g.submode_name(2 * t + 1)},
-                  {"how", x.how}});
+namespace {
+
+// Appends `text` (a value's dump(2)) with every line after the first indented by `pad` more
+// spaces: nested at that depth, it reads exactly as dump(2) of the enclosing document would.
+void append_indented(std::string& out, const std::string& text, std::size_t pad) {
+  for (char c : text) {
+    out += c;
+    if (c == '\n') out.append(pad, ' ');
   }
-  j["transitions"] = std::move(ts);
-  json rs = json::array();
-  for (const Rejection& r : g.rejected) {
-    json e = {{"from", g.modes[r.from]}, {"to", g.modes[r.to]}, {"kind", kind(r.kind)}, {"reason", r.reason}};
-    if (r.witness) e["witness"] = vec(*r.witness);
-    rs.push_back(std::move(e));
-  }
-  j["rejected"] = std::move(rs);
-  json sm = json::array();
-  for (std::size_t s = 0; s < g.submode_count(); ++s) {
-    const Transition& x = g.transitions[s / 2];
-    sm.push_back({{"name", g.submode_name(s)},
-                  {"mode", g.modes[g.submode_mode(s)]},
-                  {"from", g.modes[x.from]},
-                  {"to", g.modes[x.to]},
-                  {"role", s % 2 == 0 ? "exit" : "entry"}});
-  }
-  j["submodes"] = std::move(sm);
-  json ls = json::array();
-  for (std::size_t a = 0; a < g.transitions.size(); ++a) {
-    for (std::uint64_t k = g.link_offsets[a]; k < g.link_offsets[a + 1]; ++k) {
-      ls.push_back({{"from", g.submode_name(2 * a + 1)}, {"to", g.submode_name(2 * std::size_t{g.link_targets[k]})}});
+}
+
+// `"key": [ ... ]` as dump(2) writes it at depth 1, one element at a time (element(i) is built,
+// dumped and dropped), so that no document of the whole graph is held in memory: at N = 1000
+// the links alone are 7 million objects.
+template <class Element>
+void append_array(std::string& out, const char* key, std::size_t count, Element&& element, bool last) {
+  out += fmt::format("  \"{}\": ", key);
+  if (count == 0) {
+    out += "[]";
+  } else {
+    out += "[\n";
+    for (std::size_t i = 0; i < count; ++i) {
+      out += "    ";
+      append_indented(out, element(i).dump(2), 4);
+      out += i + 1 < count ? ",\n" : "\n";
     }
+    out += "  ]";
   }
-  j["links"] = std::move(ls);
-  j["summary"] = {{"modes", g.modes.size()},
-                  {"transitions", g.transitions.size()},
-                  {"rejected", g.rejected.size()},
-                  {"submodes", g.submode_count()},
-                  {"links", g.link_count()},
-                  {"edge_density", g.edge_density()}};
-  return j.dump(2) + "\n";
+  out += last ? "\n" : ",\n";
+}
+
+}  // namespace
+
+std::string graph_json(const ConsistentGraph& g) {
+  std::string out = "{\n";
+  append_array(out, "modes", g.modes.size(), [&](std::size_t i) { return json(g.modes[i]); }, false);
+  append_array(
+      out, "transitions", g.transitions.size(),
+      [&](std::size_t t) {
+        const Transition& x = g.transitions[t];
+        return json{{"from", g.modes[x.from]},
+                    {"to", g.modes[x.to]},
+                    {"from_refs", box(x.from_refs)},
+                    {"to_refs", box(x.to_refs)},
+                    {"entry_time", {x.entry_lower, x.entry_upper}},
+                    {"origin", x.origin == Origin::Paper ? "paper" : "product-cover"},
+                    {"exit_submode", g.submode_name(2 * t)},
+                    {"entry_submode", g.submode_name(2 * t + 1)},
+                    {"how", x.how}};
+      },
+      false);
+  append_array(
+      out, "rejected", g.rejected.size(),
+      [&](std::size_t i) {
+        const Rejection& r = g.rejected[i];
+        json e = {{"from", g.modes[r.from]}, {"to", g.modes[r.to]}, {"kind", kind(r.kind)}, {"reason", r.reason}};
+        if (r.witness) e["witness"] = vec(*r.witness);
+        return e;
+      },
+      false);
+  append_array(
+      out, "submodes", g.submode_count(),
+      [&](std::size_t s) {
+        const Transition& x = g.transitions[s / 2];
+        return json{{"name", g.submode_name(s)},
+                    {"mode", g.modes[g.submode_mode(s)]},
+                    {"from", g.modes[x.from]},
+                    {"to", g.modes[x.to]},
+                    {"role", s % 2 == 0 ? "exit" : "entry"}};
+      },
+      false);
+  // Links in CSR order: link k belongs to the transition a with link_offsets[a] <= k < [a + 1].
+  std::size_t a = 0;
+  append_array(
+      out, "links", g.link_count(),
+      [&](std::size_t k) {
+        while (g.link_offsets[a + 1] <= k) ++a;
+        return json{{"from", g.submode_name(2 * a + 1)}, {"to", g.submode_name(2 * std::size_t{g.link_targets[k]})}};
+      },
+      false);
+  const json summary = {{"modes", g.modes.size()},
+                        {"transitions", g.transitions.size()},
+                        {"rejected", g.rejected.size()},
+                        {"submodes", g.submode_count()},
+                        {"links", g.link_count()},
+                        {"edge_density", g.edge_density()}};
+  out += "  \"summary\": ";
+  append_indented(out, summary.dump(2), 2);
+  out += "\n}\n";
+  return out;
 }
 
 std::string plan_json(const ConsistentGraph& g, const PlanRequest& req, const PlanResult& res) {
