@@ -61,6 +61,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
   BoxScan bs;
   const std::size_t K = t.samples;
   std::size_t checked_x = 0;
+  Eigen::Index first_in = 0;
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
@@ -77,9 +78,14 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
     }
     if (xfail) break;
     if (!t.time_ok[s]) continue;
-    bool all = true;
+    // The entry row that failed last first (as in scan_point; the order does not matter).
+    const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
+    bool all = t.n_in == 0 || box_row_holds(t.in, base + first_in, b);
     for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      all = box_row_holds(t.in, static_cast<Eigen::Index>(s) * t.n_in + q, b);
+      if (q != first_in && !box_row_holds(t.in, base + q, b)) {
+        all = false;
+        first_in = q;
+      }
     if (all) {
       bs.entered = true;
       bs.entry_sample = s;

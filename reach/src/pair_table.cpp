@@ -419,9 +419,45 @@ bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const
 PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon) {
   PointScan ps;
   const std::size_t K = t.samples;
+  // The point's terms [r_i, |r_i − o|, r_j, |r_j|] once (upward, as row_holds computes them), and
+  // each row then as the same sums in the same order: the same results as row_holds, bit for
+  // bit, without recomputing |r_i − o| per row.
+  const Eigen::Index mi = t.mi, mj = t.mj;
+  double f[64];
+  std::vector<double> f_heap;
+  double* fp = f;
+  if (2 * (mi + mj) > 64) {
+    f_heap.resize(static_cast<std::size_t>(2 * (mi + mj)));
+    fp = f_heap.data();
+  }
+  {
+    const double* o = t.in.ri_origin.size() ? t.in.ri_origin.data() : nullptr;
+    for (Eigen::Index l = 0; l < mi; ++l) {
+      const double ol = o ? o[l] : 0.0;
+      fp[l] = ri[l];
+      fp[mi + l] = std::max(ri[l] - ol, ol - ri[l]);
+    }
+    for (Eigen::Index l = 0; l < mj; ++l) {
+      fp[2 * mi + l] = rj[l];
+      fp[2 * mi + mj + l] = std::abs(rj[l]);
+    }
+  }
+  const bool same_origin = t.x.ri_origin == t.in.ri_origin;
+  auto holds = [&](const LinearRows& rows, Eigen::Index row) {
+    if (!same_origin && &rows != &t.in) return row_holds(rows, row, ri, rj);
+    const double* c = rows.coef.data() + row * rows.coef.cols();
+    double s = 0.0;
+    for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * fp[l] + c[mi + l] * fp[mi + l];
+    for (Eigen::Index l = 0; l < mj; ++l) s += c[2 * mi + l] * fp[2 * mi + l] + c[2 * mi + mj + l] * fp[2 * mi + mj + l];
+    const double r = rows.rhs(row);
+    return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
+  };
+  // The entry row that failed last is tried first: failures persist from one sample to the next,
+  // and the verdict (all rows hold) does not depend on the order.
+  Eigen::Index first_in = 0;
   auto x_ok = [&](std::size_t seg) {
     for (Eigen::Index q = 0; q < t.n_x; ++q)
-      if (!row_holds(t.x, static_cast<Eigen::Index>(seg) * t.n_x + q, ri, rj)) return false;
+      if (!holds(t.x, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
     return true;
   };
   std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
@@ -449,12 +485,12 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       break;
     }
     if (!t.time_ok[s]) continue;
-    bool all = true;
     const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
-    for (Eigen::Index q = 0; q < t.n_in; ++q)
-      if (!row_holds(t.in, base + q, ri, rj)) {
+    bool all = t.n_in == 0 || holds(t.in, base + first_in);
+    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
+      if (q != first_in && !holds(t.in, base + q)) {
         all = false;
-        break;
+        first_in = q;
       }
     if (all) {
       ps.entered = true;
