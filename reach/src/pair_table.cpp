@@ -243,18 +243,37 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   in.reserve(static_cast<Eigen::Index>(K) * T->n_in);
   xs.reserve(static_cast<Eigen::Index>(K) * T->n_x);
   outs.reserve(static_cast<Eigen::Index>(K) * T->n_out);
+  // α = M.midᵀ a (round to nearest), d_i = |M.rad|ᵀ|a| + γ |M.mid|ᵀ|a| (upward), into the
+  // caller's vectors: the numbers of abs_t_mul, without its temporaries.
+  Eigen::VectorXd t1_buf(mi), t2_buf(mi);
   auto lin_terms = [&](const MatrixEnclosure& M, const Eigen::VectorXd& a, Eigen::VectorXd& alpha, Eigen::VectorXd& di) {
-    alpha = M.mid.transpose() * a;
-    const Eigen::VectorXd t1 = abs_t_mul(M.rad, a);
-    const Eigen::VectorXd t2 = abs_t_mul(M.mid, a);
+    alpha.resize(M.mid.cols());
+    alpha.noalias() = M.mid.transpose() * a;
     RoundUpward up;
-    di = t1 + t2 * gamma_n(a.size() + 1);
+    t1_buf.setZero(M.mid.cols());
+    t2_buf.setZero(M.mid.cols());
+    for (Eigen::Index j = 0; j < M.mid.cols(); ++j)
+      for (Eigen::Index i = 0; i < M.mid.rows(); ++i) {
+        t1_buf(j) += std::abs(M.rad(i, j)) * std::abs(a(i));
+        t2_buf(j) += std::abs(M.mid(i, j)) * std::abs(a(i));
+      }
+    di.resize(M.mid.cols());
+    di = t1_buf + t2_buf * gamma_n(a.size() + 1);
   };
   auto dj_of = [&](const Eigen::VectorXd& ar) -> Eigen::VectorXd {
     if (mj == 0 || ar.size() == 0) return zj;
     RoundUpward up;
     return (ar.cwiseAbs() * gamma_n(8)).eval();
   };
+  // Per row, what does not change with the sample.
+  std::vector<Eigen::VectorXd> in_dj, out_dj, out_neg_a, out_neg_ar;
+  for (const auto& r : tr.inner) in_dj.push_back(dj_of(r.ar));
+  for (const auto& r : tr.outer) {
+    out_dj.push_back(dj_of(r.ar));
+    out_neg_a.push_back(-r.a);
+    out_neg_ar.push_back(mj > 0 ? (-r.ar).eval() : zj);
+  }
+  Eigen::VectorXd nalpha(mi);
   // The maps act on r − r0: c·(r − r0) + di·|r − r0| ≤ R is stored as c·r + di·|r − r0| ≤ R + c·r0
   // (the |·| term is evaluated about the origin, see LinearRows).
   const Eigen::VectorXd& r0 = tube.reference_origin;
@@ -318,10 +337,18 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       }
     }
   }
-  std::optional<Zonotope> Z, Zs;
+  // Other rows (polygons of balls, per-time balls): the same sets, from the shared samples when
+  // use_axis (the same values as rebuilding them), rebuilt otherwise.
+  const AxisSamples* shared = !ax && use_axis ? &axis_samples(tube) : nullptr;
+  std::optional<Zonotope> Zloc, Zsloc;
+  std::optional<MatrixEnclosure> Mloc, Msloc;
   for (std::size_t s = 0; s < K && !ax; ++s) {
-    Z = tube.point_set(s);
-    const MatrixEnclosure M = tube.point_map(s);
+    if (!shared) {
+      Zloc = tube.point_set(s);
+      Mloc = tube.point_map(s);
+    }
+    const Zonotope* Z = shared ? &shared->point_sets[s] : &*Zloc;
+    const MatrixEnclosure& M = shared ? shared->point_map[s] : *Mloc;
     for (std::size_t q = 0; q < tr.inner.size(); ++q) {
       const auto& r = tr.inner[q];
       const double sup = support_upper(*Z, r.a);
@@ -331,7 +358,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
         RoundUpward up;
         rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
       }
-      in.add(alpha, di, r.ar, dj_of(r.ar), at_origin(rhs, alpha), r.strict);
+      in.add(alpha, di, r.ar, in_dj[q], at_origin(rhs, alpha), r.strict);
     }
     for (const auto& b : tr.balls) {
       const auto d = static_cast<Eigen::Index>(b.pos.size());
@@ -368,8 +395,12 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       if (!(b.strict ? bound < b.radius : bound <= b.radius)) T->time_ok[s] = 0;
     }
     if (s + 1 < K) {
-      Zs = tube.segment_set(s);
-      const MatrixEnclosure Ms = tube.segment_map(s);
+      if (!shared) {
+        Zsloc = tube.segment_set(s);
+        Msloc = tube.segment_map(s);
+      }
+      const Zonotope* Zs = shared ? &shared->seg_sets[s] : &*Zsloc;
+      const MatrixEnclosure& Ms = shared ? shared->seg_map[s] : *Msloc;
       for (std::size_t q = 0; q < xr.inner.size(); ++q) {
         const auto& r = xr.inner[q];
         const double sup = support_upper(*Zs, r.a);
@@ -384,16 +415,15 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       for (std::size_t q = 0; q < tr.outer.size(); ++q) {
         const auto& r = tr.outer[q];
         // a lower bound of min over Zs of a·x
-        const double low = -support_upper(*Zs, (-r.a).eval());
+        const double low = -support_upper(*Zs, out_neg_a[q]);
         lin_terms(Ms, r.a, alpha, di);
         double rhs;
         {
           RoundUpward up;
           rhs = -((r.b - low) + std::abs(r.b) * kUnitMargin());
         }
-        const Eigen::VectorXd nar = mj > 0 ? (-r.ar).eval() : zj;
-        const Eigen::VectorXd nalpha = -alpha;
-        outs.add(nalpha, di, nar, dj_of(r.ar), at_origin(rhs, nalpha), true);
+        nalpha = -alpha;
+        outs.add(nalpha, di, out_neg_ar[q], out_dj[q], at_origin(rhs, nalpha), true);
       }
     }
   }
@@ -544,12 +574,16 @@ const AxisSamples& axis_samples(const ModeTube& tube) {
         e(m) = 0.0;
       }
     };
+    ax->point_sets.reserve(K);
+    ax->seg_sets.reserve(K);
     for (std::size_t s = 0; s < K; ++s) {
       const auto col = static_cast<Eigen::Index>(s);
-      fill(tube.point_set(s), ax->point_hi, ax->point_lo, col);
+      ax->point_sets.push_back(tube.point_set(s));
+      fill(ax->point_sets.back(), ax->point_hi, ax->point_lo, col);
       ax->point_map.push_back(tube.point_map(s));
       if (s + 1 < K) {
-        fill(tube.segment_set(s), ax->seg_hi, ax->seg_lo, col);
+        ax->seg_sets.push_back(tube.segment_set(s));
+        fill(ax->seg_sets.back(), ax->seg_hi, ax->seg_lo, col);
         ax->seg_map.push_back(tube.segment_map(s));
       }
     }

@@ -72,10 +72,12 @@ struct PairTable {
 /// A tube's sets along the coordinate axes, at every sample: what every target with
 /// axis-aligned rows (boxes, the common case in large libraries) needs from the tube. Built once
 /// per tube and shared by all its pairs, instead of rebuilding Z(t_k) and M(t_k) per pair.
+/// Also the sets and maps themselves, for targets with other rows (polygons of balls).
 struct AxisSamples {
   Eigen::MatrixXd point_hi, point_lo;  ///< k × K: support_upper(Z(t_s), ±e_m)
   Eigen::MatrixXd seg_hi, seg_lo;      ///< k × (K − 1): the same over segment s
   std::vector<MatrixEnclosure> point_map, seg_map;
+  std::vector<Zonotope> point_sets, seg_sets;  ///< Z(t_s), and the enclosure of segment s
 };
 
 struct TubeCache {
