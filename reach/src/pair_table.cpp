@@ -472,9 +472,8 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       fp[2 * mi + mj + l] = std::abs(rj[l]);
     }
   }
-  const bool same_origin = t.x.ri_origin == t.in.ri_origin;
+  // (in and x share ri_origin: build finishes both with the tube's reference origin)
   auto holds = [&](const LinearRows& rows, Eigen::Index row) {
-    if (!same_origin && &rows != &t.in) return row_holds(rows, row, ri, rj);
     const double* c = rows.coef.data() + row * rows.coef.cols();
     double s = 0.0;
     for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * fp[l] + c[mi + l] * fp[mi + l];
