@@ -107,7 +107,7 @@ bool all_finite(const double* x, Index n) {
   return (acc & kSign) == 0;
 }
 
-void small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out) {
+bool small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out) {
   for (Index j = 0; j < m; ++j) {
     const double* x = X + j * n;
     double* o = out + j * k;
@@ -119,6 +119,7 @@ void small_gemm(const double* M, Index k, Index n, const double* X, Index m, dou
       for (Index r = 0; r < rows; ++r) o[i0 + r] = a[r];
     }
   }
+  return all_finite(out, k * m);
 }
 
 }  // namespace portable
@@ -178,6 +179,19 @@ SWITCHYARD_AVX void abs_row_sums_avx(const double* G, Index n, Index m, double* 
 
 SWITCHYARD_AVX void abs_row_sums_of_avx(const double* G, Index n, const Index* cols, Index count, double* s) {
   const __m256d sign = _mm256_set1_pd(-0.0);
+  if (n > 4 && n <= 8) {
+    // Both row chunks of a column per pass (each entry still sums over t in order).
+    const __m256i last = lane_mask(n - 4);
+    __m256d a = _mm256_setzero_pd(), b = a;
+    for (Index t = 0; t < count; ++t) {
+      const double* g = G + cols[t] * n;
+      a = _mm256_add_pd(a, _mm256_andnot_pd(sign, _mm256_loadu_pd(g)));
+      b = _mm256_add_pd(b, _mm256_andnot_pd(sign, _mm256_maskload_pd(g + 4, last)));
+    }
+    _mm256_storeu_pd(s, a);
+    _mm256_maskstore_pd(s + 4, last, b);
+    return;
+  }
   for (Index i0 = 0; i0 < n; i0 += 4) {
     const Index rows = std::min<Index>(4, n - i0);
     const __m256i mask = lane_mask(rows);
@@ -250,45 +264,115 @@ SWITCHYARD_AVX inline __m256d max4(__m256d x0, __m256d x1, __m256d x2, __m256d x
   return _mm256_max_pd(_mm256_permute2f128_pd(t0, t1, 0x20), _mm256_permute2f128_pd(t0, t1, 0x31));
 }
 
-// Lane sums and lane maxima of |g| over the row chunks of one column.
-SWITCHYARD_AVX inline void column_abs(const double* g, Index n, __m256i mask, __m256d& sum, __m256d& mx) {
+// Lane sums and lane maxima of |g| over the row chunks of one column. Chunks = 1 or 2 (n up to
+// 4 or 8, the usual dimensions) unrolls the chunks with a branch-free masked load for the last
+// one (`last` masks its rows: all lanes when 4 divides n); Chunks = 0 loops at run time. The
+// lane sums are 0 + |g_i| + |g_{i+4}| + ... in every variant (0 + a = a exactly).
+template <int Chunks>
+SWITCHYARD_AVX inline void column_abs(const double* g, Index n, __m256i mask, __m256i last, __m256d& sum,
+                                      __m256d& mx) {
   const __m256d sign = _mm256_set1_pd(-0.0);
-  sum = _mm256_setzero_pd();
-  mx = sum;
-  for (Index i = 0; i < n; i += 4) {
-    const __m256d a = _mm256_andnot_pd(sign, load(g + i, std::min<Index>(4, n - i), mask));
-    sum = _mm256_add_pd(sum, a);
-    mx = _mm256_max_pd(mx, a);
+  if constexpr (Chunks == 1) {
+    sum = _mm256_andnot_pd(sign, _mm256_maskload_pd(g, last));
+    mx = sum;
+  } else if constexpr (Chunks == 2) {
+    const __m256d a0 = _mm256_andnot_pd(sign, _mm256_loadu_pd(g));
+    const __m256d a1 = _mm256_andnot_pd(sign, _mm256_maskload_pd(g + 4, last));
+    sum = _mm256_add_pd(a0, a1);
+    mx = _mm256_max_pd(a0, a1);
+  } else {
+    sum = _mm256_setzero_pd();
+    mx = sum;
+    for (Index i = 0; i < n; i += 4) {
+      const __m256d a = _mm256_andnot_pd(sign, load(g + i, std::min<Index>(4, n - i), mask));
+      sum = _mm256_add_pd(sum, a);
+      mx = _mm256_max_pd(mx, a);
+    }
   }
 }
 
-SWITCHYARD_AVX void girard_scores_avx(const double* G, Index n, Index m, double* score) {
+template <int Chunks>
+SWITCHYARD_AVX void girard_scores_chunks(const double* G, Index n, Index m, double* score) {
   const __m256i mask = lane_mask(n % 4);
+  const __m256i last = lane_mask(n % 4 == 0 ? 4 : n % 4);
   Index j = 0;
   for (; j + 4 <= m; j += 4) {
     __m256d s0, s1, s2, s3, m0, m1, m2, m3;
-    column_abs(G + j * n, n, mask, s0, m0);
-    column_abs(G + (j + 1) * n, n, mask, s1, m1);
-    column_abs(G + (j + 2) * n, n, mask, s2, m2);
-    column_abs(G + (j + 3) * n, n, mask, s3, m3);
+    column_abs<Chunks>(G + j * n, n, mask, last, s0, m0);
+    column_abs<Chunks>(G + (j + 1) * n, n, mask, last, s1, m1);
+    column_abs<Chunks>(G + (j + 2) * n, n, mask, last, s2, m2);
+    column_abs<Chunks>(G + (j + 3) * n, n, mask, last, s3, m3);
     _mm256_storeu_pd(score + j, _mm256_sub_pd(sum4(s0, s1, s2, s3), max4(m0, m1, m2, m3)));
   }
   for (; j < m; ++j) {
     __m256d s, mx;
-    column_abs(G + j * n, n, mask, s, mx);
+    column_abs<Chunks>(G + j * n, n, mask, last, s, mx);
     alignas(32) double v[4];
     _mm256_store_pd(v, mx);
     score[j] = sum1(s) - std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
   }
 }
 
+SWITCHYARD_AVX void girard_scores_avx(const double* G, Index n, Index m, double* score) {
+  if (n <= 4) return girard_scores_chunks<1>(G, n, m, score);
+  if (n <= 8) return girard_scores_chunks<2>(G, n, m, score);
+  girard_scores_chunks<0>(G, n, m, score);
+}
+
 // Four output columns at a time (independent accumulators: the additions of one column are a
 // serial chain); each output entry still sums its n products in order q = 0..n-1.
-SWITCHYARD_AVX void small_gemm_avx(const double* M, Index k, Index n, const double* X, Index m, double* out) {
+SWITCHYARD_AVX bool small_gemm_avx(const double* M, Index k, Index n, const double* X, Index m, double* out) {
+  // fin accumulates out · 0 over the stored lanes (masked-off lanes are 0): ±0 while every
+  // output is finite, NaN from the first infinite one on (as in all_finite_avx).
+  const __m256d zero = _mm256_setzero_pd();
+  __m256d fin = zero;
+  if (k > 4 && k <= 8) {
+    // Both row chunks at once (5- to 8-D states): each broadcast of X serves all rows.
+    const __m256i last = lane_mask(k - 4);
+    auto store2 = [&](double* o, __m256d a, __m256d b) SWITCHYARD_AVX_LAMBDA {
+      fin = _mm256_add_pd(fin, _mm256_add_pd(_mm256_mul_pd(a, zero), _mm256_mul_pd(b, zero)));
+      _mm256_storeu_pd(o, a);
+      _mm256_maskstore_pd(o + 4, last, b);
+    };
+    Index j = 0;
+    for (; j + 4 <= m; j += 4) {
+      const double* x = X + j * n;
+      __m256d a0 = zero, a1 = zero, a2 = zero, a3 = zero, b0 = zero, b1 = zero, b2 = zero, b3 = zero;
+      for (Index q = 0; q < n; ++q) {
+        const __m256d u = _mm256_loadu_pd(M + q * k), v = _mm256_maskload_pd(M + q * k + 4, last);
+        const __m256d x0 = _mm256_broadcast_sd(x + q), x1 = _mm256_broadcast_sd(x + n + q);
+        const __m256d x2 = _mm256_broadcast_sd(x + 2 * n + q), x3 = _mm256_broadcast_sd(x + 3 * n + q);
+        a0 = _mm256_add_pd(a0, _mm256_mul_pd(u, x0));
+        b0 = _mm256_add_pd(b0, _mm256_mul_pd(v, x0));
+        a1 = _mm256_add_pd(a1, _mm256_mul_pd(u, x1));
+        b1 = _mm256_add_pd(b1, _mm256_mul_pd(v, x1));
+        a2 = _mm256_add_pd(a2, _mm256_mul_pd(u, x2));
+        b2 = _mm256_add_pd(b2, _mm256_mul_pd(v, x2));
+        a3 = _mm256_add_pd(a3, _mm256_mul_pd(u, x3));
+        b3 = _mm256_add_pd(b3, _mm256_mul_pd(v, x3));
+      }
+      store2(out + j * k, a0, b0);
+      store2(out + (j + 1) * k, a1, b1);
+      store2(out + (j + 2) * k, a2, b2);
+      store2(out + (j + 3) * k, a3, b3);
+    }
+    for (; j < m; ++j) {
+      const double* x = X + j * n;
+      __m256d a = zero, b = zero;
+      for (Index q = 0; q < n; ++q) {
+        const __m256d xq = _mm256_broadcast_sd(x + q);
+        a = _mm256_add_pd(a, _mm256_mul_pd(_mm256_loadu_pd(M + q * k), xq));
+        b = _mm256_add_pd(b, _mm256_mul_pd(_mm256_maskload_pd(M + q * k + 4, last), xq));
+      }
+      store2(out + j * k, a, b);
+    }
+    return _mm256_movemask_pd(_mm256_cmp_pd(fin, zero, _CMP_EQ_OQ)) == 0xF;
+  }
   for (Index i0 = 0; i0 < k; i0 += 4) {
     const Index rows = std::min<Index>(4, k - i0);
     const __m256i mask = lane_mask(rows);
     auto store = [&](double* o, __m256d a) SWITCHYARD_AVX_LAMBDA {
+      fin = _mm256_add_pd(fin, _mm256_mul_pd(a, zero));
       if (rows == 4)
         _mm256_storeu_pd(o, a);
       else
@@ -318,6 +402,7 @@ SWITCHYARD_AVX void small_gemm_avx(const double* M, Index k, Index n, const doub
       store(out + j * k + i0, a);
     }
   }
+  return _mm256_movemask_pd(_mm256_cmp_pd(fin, zero, _CMP_EQ_OQ)) == 0xF;
 }
 
 // x · 0 is ±0 for finite x and NaN for ±∞ and NaN, so the sum of the x · 0 is zero exactly
@@ -355,7 +440,8 @@ bool using_avx() { return kAvx; }
 
 bool all_finite(const double* x, Index n) {
 #ifdef SWITCHYARD_KERNELS_AVX
-  if (kAvx) return all_finite_avx(x, n);
+  // Short vectors (centers, boxes) are done before the AVX version has set up its lanes.
+  if (kAvx && n >= 16) return all_finite_avx(x, n);
 #endif
   return portable::all_finite(x, n);
 }
@@ -395,11 +481,11 @@ void girard_scores(const double* G, Index n, Index m, double* score) {
   portable::girard_scores(G, n, m, score);
 }
 
-void small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out) {
+bool small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out) {
 #ifdef SWITCHYARD_KERNELS_AVX
   if (kAvx) return small_gemm_avx(M, k, n, X, m, out);
 #endif
-  portable::small_gemm(M, k, n, X, m, out);
+  return portable::small_gemm(M, k, n, X, m, out);
 }
 
 }  // namespace switchyard::detail::kernels

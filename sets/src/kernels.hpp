@@ -37,8 +37,9 @@ double abs_dot_sum_upper(const double* G, Index n, Index m, const double* d);
 void girard_scores(const double* G, Index n, Index m, double* score);
 
 /// out = M X for the k × n column-major M and the n × m column-major X (out is k × m and does
-/// not alias M or X), round to nearest.
-void small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out);
+/// not alias M or X), round to nearest. Returns whether every entry of out is finite (the
+/// check of all_finite, done on the results while they are in registers).
+bool small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out);
 
 /// The portable versions, always available (the tests check that the dispatched versions give
 /// bit-identical results).
@@ -49,7 +50,7 @@ void abs_row_sums_of(const double* G, Index n, const Index* cols, Index count, d
 double abs_dot_sum(const double* G, Index n, Index m, const double* d);
 double abs_dot_sum_upper(const double* G, Index n, Index m, const double* d);
 void girard_scores(const double* G, Index n, Index m, double* score);
-void small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out);
+bool small_gemm(const double* M, Index k, Index n, const double* X, Index m, double* out);
 }  // namespace portable
 
 /// Whether the AVX versions are in use on this machine (reported by the bench program).

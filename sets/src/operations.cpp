@@ -12,6 +12,7 @@
 
 #include "check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,9 +36,11 @@ void check_coords(const std::vector<Eigen::Index>& coords, Eigen::Index n, const
 
 Zonotope minkowski_sum(const Zonotope& a, const Zonotope& b) {
   detail::require_same_dim(a.dim(), b.dim(), "minkowski_sum(Zonotope, Zonotope)");
+  // Column-major with equal rows: both parts are contiguous runs (a plain copy; Eigen's block
+  // assignment handles each 6-double column on its own).
   Eigen::MatrixXd g(a.dim(), a.num_generators() + b.num_generators());
-  g.leftCols(a.num_generators()) = a.generators();
-  g.rightCols(b.num_generators()) = b.generators();
+  std::copy_n(a.generators().data(), a.generators().size(), g.data());
+  std::copy_n(b.generators().data(), b.generators().size(), g.data() + a.generators().size());
   // The generators are copies of valid ones; only the center's sum can overflow.
   Eigen::VectorXd c = a.center() + b.center();
   detail::require_finite(c, "minkowski_sum(Zonotope, Zonotope): center");
@@ -49,7 +52,7 @@ Zonotope minkowski_sum(Zonotope&& a, const Zonotope& b) {
   const Eigen::Index ma = a.num_generators(), mb = b.num_generators();
   auto [c, g] = std::move(a).take();
   g.conservativeResize(Eigen::NoChange, ma + mb);
-  g.rightCols(mb) = b.generators();
+  std::copy_n(b.generators().data(), b.generators().size(), g.data() + ma * g.rows());
   c += b.center();
   detail::require_finite(c, "minkowski_sum(Zonotope, Zonotope): center");
   return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
@@ -81,15 +84,17 @@ Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& 
   if (k * n * m > 64 * 64 * 64) {
     g.noalias() = M * z.generators();
     c.noalias() = M * z.center();
-  } else {
-    // The kernel wants M contiguous (a Ref may have a larger outer stride).
-    const bool contiguous = M.outerStride() == k;
-    const Eigen::MatrixXd copy = contiguous ? Eigen::MatrixXd() : Eigen::MatrixXd(M);
-    const double* mp = contiguous ? M.data() : copy.data();
-    detail::kernels::small_gemm(mp, k, n, z.generators().data(), m, g.data());
-    detail::kernels::small_gemm(mp, k, n, z.center().data(), 1, c.data());
+    return Zonotope(std::move(c), std::move(g));
   }
-  return Zonotope(std::move(c), std::move(g));
+  // The kernel wants M contiguous (a Ref may have a larger outer stride). It checks the
+  // products for overflow while they are in registers (the constructor's check, fused).
+  const bool contiguous = M.outerStride() == k;
+  const Eigen::MatrixXd copy = contiguous ? Eigen::MatrixXd() : Eigen::MatrixXd(M);
+  const double* mp = contiguous ? M.data() : copy.data();
+  const bool finite = detail::kernels::small_gemm(mp, k, n, z.generators().data(), m, g.data()) &&
+                      detail::kernels::small_gemm(mp, k, n, z.center().data(), 1, c.data());
+  if (!finite) detail::fail("linear_map(M, Zonotope): the result overflows (expected finite entries)");
+  return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
 }
 
 Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Box& b) { return linear_map(M, to_zonotope(b)); }

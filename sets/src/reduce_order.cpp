@@ -23,7 +23,6 @@ const std::vector<Eigen::Index>& top_generators(const Eigen::MatrixXd& G, Eigen:
   const auto m = static_cast<std::size_t>(G.cols());
   score.resize(m);
   idx.resize(m);
-  std::iota(idx.begin(), idx.end(), Eigen::Index{0});
   const Eigen::Index n = G.rows();
   if (method == ReductionMethod::Combastel) {
     for (Eigen::Index j = 0; j < G.cols(); ++j) score[static_cast<std::size_t>(j)] = G.col(j).squaredNorm();
@@ -33,7 +32,10 @@ const std::vector<Eigen::Index>& top_generators(const Eigen::MatrixXd& G, Eigen:
   // The kept set is "larger score first, ties by lower column": the `keep`-th largest score τ
   // (one selection on the scores, no sorting), then one pass in column order keeps the
   // scores above τ and the first ties at τ, so both parts come out in increasing column order.
-  if (keep <= 0 || keep >= G.cols()) return idx;
+  if (keep <= 0 || keep >= G.cols()) {
+    std::iota(idx.begin(), idx.end(), Eigen::Index{0});
+    return idx;
+  }
   thread_local std::vector<double> sorted;
   sorted.assign(score.begin(), score.end());
   const auto kth = sorted.begin() + static_cast<std::ptrdiff_t>(keep - 1);
@@ -79,22 +81,38 @@ Zonotope reduce_order(Zonotope&& z, double order, ReductionMethod method) {
   if (static_cast<double>(m) <= cap) return std::move(z);
   const Eigen::Index keep = static_cast<Eigen::Index>(cap) - n;
   const std::vector<Eigen::Index>& idx = top_generators(z.generators(), keep, method);
-  const Eigen::VectorXd s = removed_box(z.generators(), idx, keep);
   auto [c, g] = std::move(z).take();
+  // The box of the removed columns first (compaction overwrites them), on the stack for the
+  // dimensions of reach loops. Radii rounded up: the box contains them in exact arithmetic.
+  constexpr Eigen::Index kStackDim = 32;
+  double stack_box[kStackDim];
+  std::vector<double> heap_box;
+  double* s = stack_box;
+  if (n > kStackDim) {
+    heap_box.resize(static_cast<std::size_t>(n));
+    s = heap_box.data();
+  }
+  {
+    RoundUpward up;
+    detail::kernels::abs_row_sums_of(g.data(), n, idx.data() + keep, m - keep, s);
+  }
+  // The kept columns and the center are those of a valid zonotope; only the box can overflow.
+  detail::require_finite(Eigen::Map<const Eigen::VectorXd>(s, n), "reduce_order: enclosing box");
   // Compact the kept columns to the front: idx[0..keep) is increasing, so idx[k] >= k and each
   // source column is read before anything overwrites it.
+  double* G = g.data();
   for (Eigen::Index k = 0; k < keep; ++k) {
     const Eigen::Index from = idx[static_cast<std::size_t>(k)];
-    if (from != k) g.col(k) = g.col(from);
+    if (from != k)
+      for (Eigen::Index i = 0; i < n; ++i) G[k * n + i] = G[from * n + i];  // n is small: no memmove call
   }
   Eigen::Index nonzero = 0;
-  for (Eigen::Index i = 0; i < n; ++i) nonzero += (s(i) != 0);
+  for (Eigen::Index i = 0; i < n; ++i) nonzero += (s[i] != 0);
   g.conservativeResize(Eigen::NoChange, keep + nonzero);
+  G = g.data();
+  std::fill(G + keep * n, G + (keep + nonzero) * n, 0.0);
   for (Eigen::Index i = 0, j = keep; i < n; ++i)
-    if (s(i) != 0) {
-      g.col(j).setZero();
-      g(i, j++) = s(i);
-    }
+    if (s[i] != 0) G[(j++) * n + i] = s[i];
   return Zonotope(std::move(c), std::move(g), detail::Unchecked{});
 }
 

@@ -65,7 +65,7 @@ TEST_CASE("kernels: the dispatched versions agree with the portable ones bit for
       kernels::girard_scores(G.data(), n, m, g1.data());
       kernels::portable::girard_scores(G.data(), n, m, g2.data());
       check_same(g1, g2);
-      for (Index k : {Index{1}, Index{4}, Index{6}, Index{9}}) {
+      for (Index k : {Index{1}, Index{4}, Index{5}, Index{6}, Index{8}, Index{9}}) {
         const auto M = random_values(rng, k * n);
         std::vector<double> o1(static_cast<std::size_t>(k * m)), o2(o1.size());
         kernels::small_gemm(M.data(), k, n, G.data(), m, o1.data());

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <random>
 
 using namespace switchyard;
 using Eigen::MatrixXd;
@@ -55,6 +56,19 @@ TEST_CASE("linear_map, affine_map, translate") {
   const HPolytope h(MatrixXd::Identity(2, 2), vec({1, 1}));
   CHECK(translate(h, vec({2, 3})).b() == vec({3, 4}));
   CHECK_THROWS_AS(linear_map(MatrixXd::Identity(3, 3), hexagon()), std::invalid_argument);
+  // A product that overflows is an error, not an infinite generator (for every row-chunk
+  // layout of the kernel: 2, 6 and 11 rows; the overflow in the center or in a generator).
+  for (Eigen::Index k : {2, 6, 11}) {
+    CAPTURE(k);
+    const double big = 0.75 * std::numeric_limits<double>::max();
+    MatrixXd G = MatrixXd::Ones(3, 5);
+    MatrixXd S = MatrixXd::Ones(k, 3);
+    CHECK_NOTHROW(linear_map(S, Zonotope(vec({1, 1, 1}), G)));
+    S(k - 1, 0) = big;
+    S(k - 1, 1) = big;
+    CHECK_THROWS_AS(linear_map(S, Zonotope(vec({1, 1, 0}), MatrixXd::Zero(3, 5))), std::invalid_argument);
+    CHECK_THROWS_AS(linear_map(S, Zonotope(vec({0, 0, 0}), G)), std::invalid_argument);
+  }
 }
 
 TEST_CASE("cartesian_product and project") {
@@ -141,6 +155,33 @@ TEST_CASE("reduce_order Girard: boxes the generators with the smallest ||g||_1 -
   const Zonotope box = reduce_order(z, 1);
   CHECK(box.generators() == (MatrixXd(2, 2) << 7, 0, 0, 4.5).finished());
   CHECK_THROWS_AS(reduce_order(z, 0.5), std::invalid_argument);
+}
+
+TEST_CASE("reduce_order: a temporary (storage reused in place) gives the same zonotope bit for bit") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (Eigen::Index n = 1; n <= 10; ++n)
+    for (Eigen::Index m : {Eigen::Index{0}, n, 3 * n + 1, 7 * n + 3}) {
+      MatrixXd G(n, m);
+      for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(rng);
+      if (m > 2) G.col(m / 2) = G.col(1);  // equal scores: ties go to the lower column
+      if (m > 0) G.col(0).setZero();      // a zero generator
+      VectorXd c(n);
+      for (Eigen::Index i = 0; i < n; ++i) c(i) = u(rng);
+      const Zonotope z(c, G);
+      for (ReductionMethod method : {ReductionMethod::Girard, ReductionMethod::Combastel})
+        for (double order : {1.0, 1.5, 2.0, 3.0}) {
+          CAPTURE(n);
+          CAPTURE(m);
+          CAPTURE(order);
+          const Zonotope a = reduce_order(z, order, method);
+          const Zonotope b = reduce_order(Zonotope(z), order, method);
+          CHECK(a.center() == b.center());
+          CHECK(a.generators().rows() == b.generators().rows());
+          REQUIRE(a.generators().cols() == b.generators().cols());
+          CHECK(a.generators() == b.generators());
+        }
+    }
 }
 
 TEST_CASE("to_zonotope and halfspaces of a box") {
