@@ -12,26 +12,47 @@
 namespace switchyard::reach {
 namespace {
 
-using UI = switchyard::UpwardInterval;
-
-// A dense interval matrix, row-major. All arithmetic on it must run inside a RoundUpward guard.
+// A dense interval matrix, row-major, with the lower and the upper bounds in two arrays (the
+// product below runs on them without branches). All arithmetic on it must run inside a
+// RoundUpward guard: a lower bound is the negated upper bound of the negated expression
+// (Boost's "opposite" trick, rounded_arith_opp), e.g. down(a + b) = -((-a) - b).
 struct IMat {
   Eigen::Index n = 0;
   Eigen::Index m = 0;
-  std::vector<UI> a;
-  IMat(Eigen::Index rows, Eigen::Index cols) : n(rows), m(cols), a(static_cast<std::size_t>(rows * cols), UI(0.0)) {}
-  UI& operator()(Eigen::Index i, Eigen::Index j) { return a[static_cast<std::size_t>(i * m + j)]; }
-  const UI& operator()(Eigen::Index i, Eigen::Index j) const { return a[static_cast<std::size_t>(i * m + j)]; }
+  std::vector<double> lo, hi;
+  IMat(Eigen::Index rows, Eigen::Index cols)
+      : n(rows), m(cols), lo(static_cast<std::size_t>(rows * cols), 0.0), hi(lo.size(), 0.0) {}
+  std::size_t at(Eigen::Index i, Eigen::Index j) const { return static_cast<std::size_t>(i * m + j); }
 };
 
+// z = x y. Each entry is the interval sum, in the order l = 0, 1, ..., of the interval products
+// x(i,l) y(l,j); a product is [min, max] of the four endpoint products, rounded outward. That
+// is what Boost's interval multiplication returns (its sign cases pick the extreme product,
+// and rounding is monotone), computed here without its data-dependent branches, which
+// mispredicted on nearly every product (the 16 x 16 exponentials of a tube set-up).
 IMat mul(const IMat& x, const IMat& y) {
   IMat z(x.n, y.m);
-  for (Eigen::Index i = 0; i < x.n; ++i)
+  const Eigen::Index m = y.m;
+  std::vector<double> neg_lo(static_cast<std::size_t>(m));
+  for (Eigen::Index i = 0; i < x.n; ++i) {
+    double* zh = z.hi.data() + i * m;
+    // −lo accumulated upward (−0 to start, as Boost's −(−0 − ...) gives +0 for an all-zero sum).
+    std::fill(neg_lo.begin(), neg_lo.end(), -0.0);
     for (Eigen::Index l = 0; l < x.m; ++l) {
-      const UI& xil = x(i, l);
-      if (boost::numeric::lower(xil) == 0.0 && boost::numeric::upper(xil) == 0.0) continue;
-      for (Eigen::Index j = 0; j < y.m; ++j) z(i, j) += xil * y(l, j);
+      const double a = x.lo[x.at(i, l)], b = x.hi[x.at(i, l)];
+      if (a == 0.0 && b == 0.0) continue;
+      const double na = -a, nb = -b;
+      const double* c = y.lo.data() + l * m;
+      const double* d = y.hi.data() + l * m;
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const double up = std::max(std::max(a * c[j], a * d[j]), std::max(b * c[j], b * d[j]));
+        const double down_neg = std::max(std::max(na * c[j], na * d[j]), std::max(nb * c[j], nb * d[j]));
+        zh[j] = zh[j] + up;
+        neg_lo[static_cast<std::size_t>(j)] = neg_lo[static_cast<std::size_t>(j)] + down_neg;
+      }
     }
+    for (Eigen::Index j = 0; j < m; ++j) z.lo[z.at(i, j)] = -neg_lo[static_cast<std::size_t>(j)];
+  }
   return z;
 }
 
@@ -40,7 +61,7 @@ double norm_inf_upper(const IMat& x) {
   double best = 0.0;
   for (Eigen::Index i = 0; i < x.n; ++i) {
     double s = 0.0;
-    for (Eigen::Index j = 0; j < x.m; ++j) s += boost::numeric::norm(x(i, j));  // upward
+    for (Eigen::Index j = 0; j < x.m; ++j) s += std::max(std::abs(x.lo[x.at(i, j)]), std::abs(x.hi[x.at(i, j)]));
     best = std::max(best, s);
   }
   return best;
@@ -50,8 +71,8 @@ MatrixEnclosure to_enclosure(const IMat& x) {
   MatrixEnclosure e{Eigen::MatrixXd(x.n, x.m), Eigen::MatrixXd(x.n, x.m)};
   for (Eigen::Index i = 0; i < x.n; ++i)
     for (Eigen::Index j = 0; j < x.m; ++j) {
-      const double lo = boost::numeric::lower(x(i, j));
-      const double hi = boost::numeric::upper(x(i, j));
+      const double lo = x.lo[x.at(i, j)];
+      const double hi = x.hi[x.at(i, j)];
       const double mid = lo + (hi - lo) * 0.5;
       e.mid(i, j) = mid;
       e.rad(i, j) = std::max(hi - mid, mid - lo);  // upward: an upper bound of both distances
@@ -71,23 +92,34 @@ IMat expm_interval(const Eigen::MatrixXd& A, double t) {
   const Eigen::Index n = A.rows();
   IMat X(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) X(i, j) = UI(A(i, j)) * UI(t);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      // [a t rounded down, a t rounded up] (t >= 0)
+      X.lo[X.at(i, j)] = -((-A(i, j)) * t);
+      X.hi[X.at(i, j)] = A(i, j) * t;
+    }
   const double nrm = norm_inf_upper(X);
   int s = 0;
   if (nrm > 0.5) s = static_cast<int>(std::ceil(std::log2(nrm / 0.5))) + 1;
   if (s > 1000) throw std::invalid_argument("expm_enclosure: ||A t|| is too large");
-  const double scale = std::ldexp(1.0, -s);  // exact power of two
-  for (auto& v : X.a) v = v * UI(scale);
+  const double scale = std::ldexp(1.0, -s);  // power of two: exact unless a bound underflows
+  for (auto& v : X.lo) v = -((-v) * scale);
+  for (auto& v : X.hi) v *= scale;
   const double ny = norm_inf_upper(X);  // <= 1/2 up to rounding
   constexpr int N = 18;
   // Horner: T = I + X/1 (I + X/2 (I + ... (I + X/N)))
   IMat T(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) T(i, i) = UI(1.0);
+  for (Eigen::Index i = 0; i < n; ++i) T.lo[T.at(i, i)] = T.hi[T.at(i, i)] = 1.0;
   for (int j = N; j >= 1; --j) {
     IMat P = mul(X, T);
-    const UI dj(static_cast<double>(j));
+    const double dj = static_cast<double>(j);
     for (Eigen::Index a = 0; a < n; ++a)
-      for (Eigen::Index b = 0; b < n; ++b) P(a, b) = P(a, b) / dj + (a == b ? UI(1.0) : UI(0.0));
+      for (Eigen::Index b = 0; b < n; ++b) {
+        const double one = a == b ? 1.0 : 0.0;
+        double& lo = P.lo[P.at(a, b)];
+        double& hi = P.hi[P.at(a, b)];
+        lo = -(((-lo) / dj) - one);  // down(down(lo / j) + one)
+        hi = hi / dj + one;
+      }
     T = std::move(P);
   }
   // Remainder: sum_{j > N} ||X||^j / j! <= ||X||^{N+1}/(N+1)! / (1 - ||X||/(N+2)).
@@ -96,7 +128,8 @@ IMat expm_interval(const Eigen::MatrixXd& A, double t) {
   const double den_lo = -((ny / static_cast<double>(N + 2)) - 1.0);            // lower bound of 1 - ny/(N+2)
   if (!(den_lo > 0)) throw std::logic_error("expm_enclosure: scaling failed");
   const double rem = num / den_lo;
-  for (auto& v : T.a) v = v + UI(-rem, rem);
+  for (auto& v : T.lo) v = -((-v) + rem);  // down(v - rem)
+  for (auto& v : T.hi) v = v + rem;
   for (int q = 0; q < s; ++q) T = mul(T, T);
   return T;
 }

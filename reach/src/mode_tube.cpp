@@ -1,5 +1,6 @@
 // The reach tube of one mode. Representation and soundness argument: docs/reach.md, "Tubes".
 #include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/sets/small_product.hpp>
 
 #include <algorithm>
 
@@ -126,6 +127,8 @@ struct InputStep {
 class CumulativeSums {
  public:
   explicit CumulativeSums(Eigen::Index k) : k_(k) {}
+  /// Room for n sums without moving the block (it is megabytes for long horizons).
+  void reserve(std::size_t n) { data_.reserve(n * 3 * kk()); }
   std::size_t size() const { return data_.size() / (3 * kk()); }
   Eigen::Map<const Eigen::MatrixXd> mid(std::size_t n) const { return at(n, 0); }
   Eigen::Map<const Eigen::MatrixXd> rad(std::size_t n) const { return at(n, 1); }
@@ -536,10 +539,15 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     f.rad_plus_gamma = f.enc.rad + f.abs_mid * gamma_n(k);
     return f;
   };
+  // small_product sums in lazyProduct's order (the same values), with AVX where available.
+  Eigen::MatrixXd mul_work(k, k);
   auto mul_enc = [&](const Factor& X, const Factor& Y) {
-    MatrixEnclosure Z{X.enc.mid.lazyProduct(Y.enc.mid), Eigen::MatrixXd()};
+    MatrixEnclosure Z;
+    small_product(X.enc.mid, Y.enc.mid, Z.mid);
     RoundUpward up;
-    Z.rad = X.abs_mid.lazyProduct(Y.rad_plus_gamma) + X.enc.rad.lazyProduct(Y.abs_plus_rad);
+    small_product(X.abs_mid, Y.rad_plus_gamma, Z.rad);
+    small_product(X.enc.rad, Y.abs_plus_rad, mul_work);
+    Z.rad += mul_work;
     Z.rad.array() += detail::underflow_pad(k);
     return Z;
   };
@@ -571,6 +579,7 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   };
   std::vector<Run> runs;
   CumulativeSums sums(k);
+  sums.reserve(std::min<std::size_t>(K_max + 2, 1000000));
   {
     const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(k, k);
     sums.push(zero, zero, zero);
@@ -617,7 +626,8 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       if (in) vseg += in->seg;
       vseg *= (1.0 + 4.0 * gamma_n(k));
       abs_pk = Pk.mid.cwiseAbs() + Pk.rad;  // ≥ |Φ| over the enclosure
-      pextra = abs_pk.lazyProduct(sf.H) + Pk.rad.cwiseMax(Pk1.rad);
+      small_product(abs_pk, sf.H, pextra);
+      pextra += Pk.rad.cwiseMax(Pk1.rad);
     }
     // V(t_{N+1}) = Σ_{i≤N} Φ((N−i)δ) u_i, u_i ∈ U_i = V_δ(W on step i) ⊆ c + G β ⊕ box, without
     // wrapping: the steps are grouped in runs [a, b) with the same U (c, G, box). For a run,

@@ -204,6 +204,9 @@ ContainmentResult contains(const Zonotope& outer, const Zonotope& inner, const C
 ContainmentResult contains(const Zonotope& outer, const Eigen::Ref<const Eigen::VectorXd>& x, const ContainmentOptions& options) {
   detail::require_same_dim(outer.dim(), x.size(), "contains(Zonotope, point)");
   detail::require_finite(x, "contains(Zonotope, point): point");
+  // The center is in every zonotope (β = 0): no facets needed (it is the common question
+  // "is w = 0 admissible?" for disturbance sets centred at 0).
+  if (x == outer.center()) return ContainmentResult{Verdict::Contained, true, std::nullopt, "center of the zonotope"};
   ContainmentResult r = detail::zonotope_contains(outer, Zonotope(x), options).result;
   if (r.verdict == Verdict::NotContained) r.witness = x;
   return r;

@@ -18,10 +18,16 @@ using sets_test::hexagon;
 }  // namespace
 
 TEST_CASE("point in the hexagon, by facets") {
-  const auto r = contains(hexagon(), vec({1, 2}));
+  const auto r = contains(hexagon(), vec({1.5, 2.5}));
   CHECK(r.holds());
   CHECK(r.exact);
   CHECK(r.method == "facets");
+  const auto c = contains(hexagon(), vec({1, 2}));  // the center: no facets needed
+  CHECK(c.holds());
+  CHECK(c.exact);
+  CHECK(c.method == "center of the zonotope");
+  CHECK(contains(Zonotope(vec({1, 2})), vec({1, 2})).holds());  // a point zonotope
+  CHECK(contains(Zonotope(vec({1, 2})), vec({1, 2.5})).verdict == Verdict::NotContained);
   CHECK(contains(hexagon(), vec({3, 5})).holds());                         // a vertex
   CHECK(contains(hexagon(), vec({-1, 3.0001})).verdict == Verdict::NotContained);  // above edge y = x + 4
   CHECK(contains(hexagon(), vec({2, 0})).holds());                          // on edge y = x - 2

@@ -19,6 +19,7 @@
 #include <switchyard/sets/pontryagin_difference.hpp>
 #include <switchyard/sets/project.hpp>
 #include <switchyard/sets/reduce_order.hpp>
+#include <switchyard/sets/small_product.hpp>
 #include <switchyard/sets/support.hpp>
 #include <switchyard/sets/vertices.hpp>
 #include <switchyard/sets/zonotope.hpp>
