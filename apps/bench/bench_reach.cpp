@@ -100,11 +100,15 @@ void BM_ReachTube_8D_1000Steps_Order10(benchmark::State& state) {
   for (auto _ : state) {
     ModeTube t = mode_tube(m, o);
     gens = static_cast<std::size_t>(t.point_set(t.size() - 1).num_generators());
-    benchmark::DoNotOptimize(t.v_generators.back().data());
+    benchmark::DoNotOptimize(t.v_box.back().data());
   }
   state.counters["generators"] = static_cast<double>(gens);
-  // Per step: Φ V (2·8·8·g, g ≈ 52) dominates; plus Φ chains, reduction, bounds.
-  bench::report_flops(state, 1000.0 * (2.0 * 8 * 8 * 60 + 3 * 2.0 * 8 * 8 * 8));
+  // Per step (k = 8): four k x k x k products, 2 k^3 flops each (three for the enclosure of
+  // Φ(t_{n+1}) = anchor × chain, one for the inter-sample factor), and about 24 k^2 for the
+  // cumulative sums, the disturbance box and the segment bounds. Not counted: the set-up (the
+  // interval exponentials of A δ, of the 16 × 16 augmented matrix and the sub-step factors,
+  // ≈ 0.1 ms).
+  bench::report_flops(state, 1000.0 * (4 * 2.0 * 8 * 8 * 8 + 24.0 * 8 * 8));
 }
 BENCHMARK(BM_ReachTube_8D_1000Steps_Order10)->Unit(benchmark::kMillisecond);
 

@@ -24,7 +24,7 @@ using detail::kInf;
 using detail::kUnitMargin;
 
 // |c| + |G| 1, an upper bound of the absolute values over the zonotope (upward rounding).
-Eigen::VectorXd abs_hull(const Eigen::VectorXd& c, const Eigen::MatrixXd& G) {
+Eigen::VectorXd abs_hull(const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::MatrixXd>& G) {
   RoundUpward up;
   Eigen::VectorXd r = c.cwiseAbs();
   for (Eigen::Index j = 0; j < G.cols(); ++j) r += G.col(j).cwiseAbs();
@@ -32,7 +32,7 @@ Eigen::VectorXd abs_hull(const Eigen::VectorXd& c, const Eigen::MatrixXd& G) {
 }
 
 // Upper bound of |M| v for nonnegative v (upward rounding); M may have any sign.
-Eigen::VectorXd abs_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {
+Eigen::VectorXd abs_mul(const Eigen::Ref<const Eigen::MatrixXd>& M, const Eigen::Ref<const Eigen::VectorXd>& v) {
   RoundUpward up;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(M.rows());
   for (Eigen::Index j = 0; j < M.cols(); ++j)
@@ -40,7 +40,7 @@ Eigen::VectorXd abs_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {
   return r;
 }
 
-Eigen::MatrixXd abs_mul_mat(const Eigen::MatrixXd& M, const Eigen::MatrixXd& N) {
+Eigen::MatrixXd abs_mul_mat(const Eigen::Ref<const Eigen::MatrixXd>& M, const Eigen::Ref<const Eigen::MatrixXd>& N) {
   RoundUpward up;
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(M.rows(), N.cols());
   for (Eigen::Index j = 0; j < N.cols(); ++j)
@@ -352,13 +352,14 @@ ModeTube with_initial_base(const ModeTube& tube, const SetpointMode& mode, const
 }
 
 Zonotope ModeTube::point_set(std::size_t sample) const {
-  const auto& P = phi.at(sample);
+  if (sample >= phi_mid.size()) throw std::out_of_range("ModeTube::point_set: no such sample");
+  const PhiView P = phi(sample);
   Eigen::VectorXd c = center_offset + P.mid * y0_center + v_center[sample];
   const Eigen::Index g0 = y0_generators.cols();
-  const Eigen::Index gv = v_generators[sample].cols();
+  const Eigen::Index gv = sample == 0 ? 0 : k;  // V(t_0) = {0}
   Eigen::MatrixXd G(k, g0 + gv + k);
   G.leftCols(g0) = P.mid * y0_generators;
-  G.middleCols(g0, gv) = v_generators[sample];
+  if (gv > 0) G.middleCols(g0, gv) = v_box[sample].asDiagonal();
   const Eigen::VectorXd y0abs = abs_hull(y0_center, y0_generators);
   Eigen::VectorXd box = abs_mul(P.rad, y0abs);
   const Eigen::VectorXd mag = abs_mul(P.mid, y0abs);
@@ -373,7 +374,8 @@ Zonotope ModeTube::point_set(std::size_t sample) const {
 }
 
 MatrixEnclosure ModeTube::point_map(std::size_t sample) const {
-  const auto& P = phi.at(sample);
+  if (sample >= phi_mid.size()) throw std::out_of_range("ModeTube::point_map: no such sample");
+  const PhiView P = phi(sample);
   MatrixEnclosure M{E + P.mid * S, abs_mul_mat(P.rad, S)};
   const Eigen::MatrixXd mag = abs_mul_mat(P.mid, S);
   RoundUpward up;
@@ -382,19 +384,19 @@ MatrixEnclosure ModeTube::point_map(std::size_t sample) const {
 }
 
 Zonotope ModeTube::segment_set(std::size_t sample) const {
-  if (sample + 1 >= phi.size()) throw std::out_of_range("ModeTube::segment_set: no segment after the last sample");
-  const auto& P0 = phi[sample];
-  const auto& P1 = phi[sample + 1];
+  if (sample + 1 >= phi_mid.size()) throw std::out_of_range("ModeTube::segment_set: no segment after the last sample");
+  const PhiView P0 = phi(sample);
+  const PhiView P1 = phi(sample + 1);
   const Eigen::MatrixXd Pm = 0.5 * (P0.mid + P1.mid);
   const Eigen::MatrixXd Pd = 0.5 * (P1.mid - P0.mid);
   const Eigen::Index g0 = y0_generators.cols();
-  const Eigen::Index gv = v_generators[sample].cols();
+  const Eigen::Index gv = sample == 0 ? 0 : k;  // V(t_0) = {0}
   Eigen::VectorXd c = center_offset + Pm * y0_center + v_center[sample];
   Eigen::MatrixXd G(k, 2 * g0 + 1 + gv + k);
   G.leftCols(g0) = Pm * y0_generators;
   G.col(g0) = Pd * y0_center;
   G.middleCols(g0 + 1, g0) = Pd * y0_generators;
-  G.middleCols(2 * g0 + 1, gv) = v_generators[sample];
+  if (gv > 0) G.middleCols(2 * g0 + 1, gv) = v_box[sample].asDiagonal();
   const Eigen::VectorXd y0abs = abs_hull(y0_center, y0_generators);
   Eigen::VectorXd box = abs_mul(phi_seg_extra[sample], y0abs);
   const Eigen::VectorXd mag = abs_mul(P0.mid, y0abs) + abs_mul(P1.mid, y0abs);
@@ -410,9 +412,9 @@ Zonotope ModeTube::segment_set(std::size_t sample) const {
 }
 
 MatrixEnclosure ModeTube::segment_map(std::size_t sample) const {
-  if (sample + 1 >= phi.size()) throw std::out_of_range("ModeTube::segment_map: no segment after the last sample");
-  const auto& P0 = phi[sample];
-  const auto& P1 = phi[sample + 1];
+  if (sample + 1 >= phi_mid.size()) throw std::out_of_range("ModeTube::segment_map: no segment after the last sample");
+  const PhiView P0 = phi(sample);
+  const PhiView P1 = phi(sample + 1);
   const Eigen::MatrixXd Pm = 0.5 * (P0.mid + P1.mid);
   MatrixEnclosure M{E + Pm * S, Eigen::MatrixXd()};
   Eigen::MatrixXd spread;
@@ -432,7 +434,8 @@ MatrixEnclosure ModeTube::segment_map(std::size_t sample) const {
 void ModeTube::clear_cache() { cache = std::make_shared<detail::TubeCache>(); }
 
 Zonotope ModeTube::disturbance_set(std::size_t sample) const {
-  return Zonotope(v_center.at(sample), v_generators.at(sample));
+  if (sample == 0) return Zonotope(v_center.at(0));
+  return Zonotope(v_center.at(sample), v_box.at(sample).asDiagonal());
 }
 
 ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
@@ -541,14 +544,17 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   };
   // small_product sums in lazyProduct's order (the same values), with AVX where available.
   Eigen::MatrixXd mul_work(k, k);
-  auto mul_enc = [&](const Factor& X, const Factor& Y) {
-    MatrixEnclosure Z;
+  auto mul_enc_into = [&](const Factor& X, const Factor& Y, MatrixEnclosure& Z) {
     small_product(X.enc.mid, Y.enc.mid, Z.mid);
     RoundUpward up;
     small_product(X.abs_mid, Y.rad_plus_gamma, Z.rad);
     small_product(X.enc.rad, Y.abs_plus_rad, mul_work);
     Z.rad += mul_work;
     Z.rad.array() += detail::underflow_pad(k);
+  };
+  auto mul_enc = [&](const Factor& X, const Factor& Y) {
+    MatrixEnclosure Z;
+    mul_enc_into(X, Y, Z);
     return Z;
   };
   std::vector<Factor> chain;  // Φ(j δ), j = 0..kStride
@@ -561,16 +567,29 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   const auto K_max = static_cast<std::size_t>(std::ceil(opt.horizon / delta - 1e-9));
   tube.times.reserve(std::min<std::size_t>(K_max + 1, 100000));
   tube.times.push_back(0.0);
-  tube.phi.push_back(chain[0].enc);
-  tube.v_center.push_back(Eigen::VectorXd::Zero(k));
-  tube.v_generators.push_back(Eigen::MatrixXd::Zero(k, 0));
+  // Room for every sample up front: the loop below holds views into these blocks.
+  const std::size_t capacity = std::min<std::size_t>(K_max + 1, 1000000);
+  tube.phi_mid = PerSample<Eigen::MatrixXd>(k, k);
+  tube.phi_rad = PerSample<Eigen::MatrixXd>(k, k);
+  tube.v_center = PerSample<Eigen::VectorXd>(k, 1);
+  tube.v_box = PerSample<Eigen::VectorXd>(k, 1);
+  tube.phi_seg_extra = PerSample<Eigen::MatrixXd>(k, k);
+  tube.v_seg_extra = PerSample<Eigen::VectorXd>(k, 1);
+  for (auto* p : {&tube.phi_mid, &tube.phi_rad, &tube.phi_seg_extra}) p->reserve(capacity);
+  for (auto* p : {&tube.v_center, &tube.v_box, &tube.v_seg_extra}) p->reserve(capacity);
+  tube.phi_mid.push_back(chain[0].enc.mid);
+  tube.phi_rad.push_back(chain[0].enc.rad);
+  tube.v_center.push_back_zero();
+  tube.v_box.push_back_zero();
 
   const double h0 = abs_hull(y0c, Y0G).maxCoeff();
   const double s0 = tube.S.size() ? tube.S.cwiseAbs().maxCoeff() : 0.0;
   int calm = 0;
   Eigen::VectorXd prev_hull = Eigen::VectorXd::Zero(k);
-  // Workspace (no allocation inside the loop except the stored sets).
+  // Workspace (no allocation inside the loop).
   Eigen::VectorXd vabs(k), box(k), vseg(k), nc(k);
+  Eigen::MatrixXd pextra(k, k);
+  MatrixEnclosure next_phi{Eigen::MatrixXd(k, k), Eigen::MatrixXd(k, k)};
   Eigen::MatrixXd abs_pk(k, k), rw_mm(k, k), rw_mr(k, k), rw_cd(k, k);
   Eigen::VectorXd rw_mc(k), rw_v(k), csum_abs(k);
   struct Run {
@@ -585,11 +604,6 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     sums.push(zero, zero, zero);
   }
   Eigen::MatrixXd rw_nm(k, k), rw_nr(k, k), rw_na(k, k);
-  tube.phi.reserve(std::min<std::size_t>(K_max + 1, 1000000));
-  tube.v_center.reserve(tube.phi.capacity());
-  tube.v_generators.reserve(tube.phi.capacity());
-  tube.phi_seg_extra.reserve(tube.phi.capacity());
-  tube.v_seg_extra.reserve(tube.phi.capacity());
   for (std::size_t step = 0; step < K_max; ++step) {
     const double t0 = static_cast<double>(step) * delta;
     const double t1 = static_cast<double>(step + 1) * delta;
@@ -600,16 +614,16 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       const double tol = 1e-12 * (1.0 + next.mid.cwiseAbs().maxCoeff());
       if (next.rad.maxCoeff() > tol) next = expm_enclosure(A, t1);
       anchor = factor(std::move(next));
-      tube.phi.push_back(anchor.enc);
+      tube.phi_mid.push_back(anchor.enc.mid);
+      tube.phi_rad.push_back(anchor.enc.rad);
     } else {
-      tube.phi.push_back(mul_enc(anchor, chain[static_cast<std::size_t>(j)]));
+      mul_enc_into(anchor, chain[static_cast<std::size_t>(j)], next_phi);
+      tube.phi_mid.push_back(next_phi.mid);
+      tube.phi_rad.push_back(next_phi.rad);
     }
-    const MatrixEnclosure& Pk = tube.phi[step];
-    const MatrixEnclosure& Pk1 = tube.phi[step + 1];
-    // V_{step+1} = reduce(Φ_δ V ⊕ V_δ(W on [t0, t1))), rounding errors in an axis box.
-    const Eigen::VectorXd& vc = tube.v_center[step];
-    const Eigen::MatrixXd& vG = tube.v_generators[step];
-    const Eigen::Index g = vG.cols();
+    const ModeTube::PhiView Pk = tube.phi(step);
+    const ModeTube::PhiView Pk1 = tube.phi(step + 1);
+    const auto vc = tube.v_center[step];
     const InputStep* in = nullptr;
     if (!pieces.empty()) {
       const std::size_t q0 = piece_at(t0);
@@ -617,11 +631,10 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       while (q1 + 1 < pieces.size() && pieces[q1].until < t1) ++q1;
       in = &input_for(q0, q1);
     }
-    Eigen::MatrixXd pextra;
     {
       RoundUpward up;
       vabs = vc.cwiseAbs();
-      for (Eigen::Index q = 0; q < g; ++q) vabs += vG.col(q).cwiseAbs();
+      if (step > 0) vabs += tube.v_box[step];  // V(t_0) = {0}
       vseg.noalias() = sf.D * vabs;  // Φ(τ) V_k ⊆ V_k ⊕ box(sup|Φ(τ) − I| |V_k|)
       if (in) vseg += in->seg;
       vseg *= (1.0 + 4.0 * gamma_n(k));
@@ -638,7 +651,7 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
     // V_{k+1} = reduce(Φ_δ V_k ⊕ U_k) wraps and grows for the stiff, non-normal helicopter
     // loops); this is the interval hull of the exact sum up to the rounding slack.
     {
-      const MatrixEnclosure& PN = tube.phi[step];
+      const ModeTube::PhiView& PN = Pk;
       const std::size_t last = sums.size() - 1;
       rw_nm = sums.mid(last) + PN.mid;
       {
@@ -678,18 +691,21 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       box += csum_abs * (2.0 * kUnitMargin());
       box.array() += detail::underflow_pad(k);
     }
-    Eigen::MatrixXd stored = box.asDiagonal();
-    tube.phi_seg_extra.push_back(std::move(pextra));
+    tube.phi_seg_extra.push_back(pextra);
     tube.v_seg_extra.push_back(vseg);
     tube.times.push_back(t1);
     tube.v_center.push_back(nc);
-    tube.v_generators.push_back(std::move(stored));
+    tube.v_box.push_back(box);
     // Convergence (stopping rule).
     if (opt.stop_when_converged && (pieces.empty() || piece_at(t1) + 1 == pieces.size())) {
       const Eigen::MatrixXd absP = Pk1.mid.cwiseAbs() + Pk1.rad;
       const double hk = (absP * abs_hull(y0c, Y0G)).maxCoeff();
       const double sk = tube.S.size() ? (absP * tube.S.cwiseAbs()).maxCoeff() : 0.0;
-      const Eigen::VectorXd hull = abs_hull(tube.v_center.back(), tube.v_generators.back());
+      Eigen::VectorXd hull;
+      {
+        RoundUpward up;
+        hull = tube.v_center.back().cwiseAbs() + tube.v_box.back();  // abs_hull of V(t_{N+1})
+      }
       // "Stopped growing": no coordinate of the hull exceeds the running maximum by more than
       // the relative tolerance (order reduction makes the hull wobble; it may shrink).
       const double dv = (hull - prev_hull).cwiseMax(0.0).maxCoeff();
@@ -704,6 +720,8 @@ ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
       }
     }
   }
+  for (auto* p : {&tube.phi_mid, &tube.phi_rad, &tube.phi_seg_extra}) p->release_unused();
+  for (auto* p : {&tube.v_center, &tube.v_box, &tube.v_seg_extra}) p->release_unused();
   tube.cache = std::make_shared<detail::TubeCache>();
   return tube;
 }

@@ -171,8 +171,8 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     for (auto p : b.pos) {
       if (tube.E.row(p).cwiseAbs().maxCoeff() != 0.0) balls_ok = false;
       if (tube.S.size() && tube.S.cwiseAbs().maxCoeff() != 0.0)
-        for (const auto& P : tube.phi)
-          if ((P.mid.row(p).cwiseAbs() + P.rad.row(p)).maxCoeff() != 0.0) {
+        for (std::size_t s = 0; s < tube.size(); ++s)
+          if ((tube.phi_mid[s].row(p).cwiseAbs() + tube.phi_rad[s].row(p)).maxCoeff() != 0.0) {
             balls_ok = false;
             break;
           }

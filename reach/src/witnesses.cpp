@@ -241,7 +241,7 @@ std::optional<Interval> map_term(const Eigen::VectorXd& a, const MatrixEnclosure
 }
 
 // a · (offset + Φ d) with Φ ∈ [P.mid ± P.rad], d an interval vector.
-Interval state_term(const Eigen::VectorXd& a, const ModeTube& tube, const MatrixEnclosure& P, const std::vector<Interval>& d) {
+Interval state_term(const Eigen::VectorXd& a, const ModeTube& tube, const ModeTube::PhiView& P, const std::vector<Interval>& d) {
   Interval s(0.0);
   for (Eigen::Index i = 0; i < tube.k; ++i) {
     if (a(i) == 0.0) continue;
@@ -256,9 +256,9 @@ Interval state_term(const Eigen::VectorXd& a, const ModeTube& tube, const Matrix
 // The same over segment s: Φ(t) ∈ (1 − σ) P0.mid + σ P1.mid ± phi_seg_extra[s].
 Interval segment_state_term(const Eigen::VectorXd& a, const ModeTube& tube, std::size_t s,
                             const std::vector<Interval>& d) {
-  const auto& P0 = tube.phi[s];
-  const auto& P1 = tube.phi[s + 1];
-  const auto& X = tube.phi_seg_extra[s];
+  const ModeTube::PhiView P0 = tube.phi(s);
+  const ModeTube::PhiView P1 = tube.phi(s + 1);
+  const auto X = tube.phi_seg_extra[s];
   Interval v0(0.0), v1(0.0), extra(0.0);
   for (Eigen::Index i = 0; i < tube.k; ++i) {
     if (a(i) == 0.0) continue;
@@ -390,7 +390,7 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       // Cheap estimate first (double): the best initial state for this row at t_k. Candidate
       // directions: the row's own (Φ_kᵀ a), and the same tilted towards each outer row of S_j
       // so that coordinates the row does not care about keep the state away from S_j.
-      const MatrixEnclosure& P = tube.phi[k];
+      const ModeTube::PhiView P = tube.phi(k);
       const MatrixEnclosure M = tube.point_map(k);
       const Eigen::VectorXd u0 = P.mid.transpose() * a;
       const double scale = u0.cwiseAbs().maxCoeff();

@@ -165,7 +165,7 @@ WrappingFreeV wrapping_free(const reach::ModeTube& linear, const SegmentBounds& 
   w.C.push_back(Eigen::MatrixXd::Zero(k, sb.G.cols()));
   RoundUpward up;
   for (std::size_t j = 0; j + 1 < linear.size(); ++j) {
-    const Eigen::MatrixXd absP = linear.phi[j].mid.cwiseAbs() + linear.phi[j].rad;
+    const Eigen::MatrixXd absP = linear.phi_mid[j].cwiseAbs() + linear.phi_rad[j];
     w.C.push_back(w.C.back() + absP * sb.G);
   }
   return w;

@@ -12,7 +12,7 @@
 // small: Φ(t) enters both Z and M, and over a segment the two are enclosed independently,
 // which costs |Φ(t) − Φ(t_k)| (|Y0| + |S| |r − r0|). Z does not depend on r: one tube per
 // mode. The tube stores
-// Φ(t_k) (interval), V(t_k) (zonotope, order-reduced) and the bloating needed for a sound
+// Φ(t_k) (interval), V(t_k) (a center and an axis box) and the bloating needed for a sound
 // enclosure over every [t_k, t_{k+1}]; point_set / segment_set / point_map / segment_map
 // assemble Z and M on demand. Over-approximation, sound in exact arithmetic (outward rounding
 // where it matters; see docs/reach.md).
@@ -25,6 +25,7 @@
 #include <Eigen/Dense>
 
 #include <switchyard/reach/expm.hpp>
+#include <switchyard/reach/per_sample.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/sets.hpp>
 
@@ -72,18 +73,26 @@ struct ModeTube {
   Eigen::MatrixXd S;            ///< shift_T − E_T (k × m)
   Eigen::VectorXd y0_center;    ///< Y0 = (base_T − offset_T), outer zonotope
   Eigen::MatrixXd y0_generators;
-  std::vector<MatrixEnclosure> phi;       ///< Φ(t_k), k = 0..K
-  std::vector<Eigen::VectorXd> v_center;  ///< V(t_k)
-  std::vector<Eigen::MatrixXd> v_generators;
+  PerSample<Eigen::MatrixXd> phi_mid;   ///< Φ(t_k) ∈ phi_mid[k] ± phi_rad[k] (elementwise), k = 0..K
+  PerSample<Eigen::MatrixXd> phi_rad;
+  /// V(t_k) = v_center[k] ⊕ box(v_box[k]) (an axis box of radius v_box[k]); V(t_0) = {0} (no
+  /// generators at t_0, and v_box[0] = 0).
+  PerSample<Eigen::VectorXd> v_center;
+  PerSample<Eigen::VectorXd> v_box;
   /// Segment k = [t_k, t_{k+1}]: Φ(t) ∈ (1−s)Φ_k + sΦ_{k+1} ± phi_seg_extra[k] for some s ∈ [0,1]
   /// (elementwise radius), and the disturbance part lies in V(t_k) ⊕ box(v_seg_extra[k]).
-  std::vector<Eigen::MatrixXd> phi_seg_extra;
-  std::vector<Eigen::VectorXd> v_seg_extra;
+  PerSample<Eigen::MatrixXd> phi_seg_extra;
+  PerSample<Eigen::VectorXd> v_seg_extra;
   /// Whether every disturbance piece contains 0 (w ≡ 0 is admissible: equilibria stay put).
   bool zero_disturbance_admissible = true;
   std::shared_ptr<detail::TubeCache> cache;
 
   std::size_t size() const { return times.size(); }
+  /// Φ(t_k) as mid ± rad (views into the tube).
+  struct PhiView {
+    Eigen::Map<const Eigen::MatrixXd> mid, rad;
+  };
+  PhiView phi(std::size_t sample) const { return {phi_mid[sample], phi_rad[sample]}; }
   /// Drops the per-target precomputations cached in this tube (and its copies sharing them).
   void clear_cache();
   /// Z(t_k) in tracked state coordinates (closed zonotope; box part as axis generators).
