@@ -175,11 +175,11 @@ bool ranges_inside(const std::vector<Range>& h, const ProductSet& inner, const E
 }
 
 // A point of the base set, interior to open blocks, that (nearly) maximises u · y_T; free
-// coordinates 0. nullopt for polytope blocks.
-std::optional<Eigen::VectorXd> base_maximizer(const SetpointMode& from, const std::vector<Eigen::Index>& tp,
-                                              const Eigen::VectorXd& u) {
+// coordinates 0, written to y. False for polytope blocks.
+bool base_maximizer(const SetpointMode& from, const std::vector<Eigen::Index>& tp, const Eigen::VectorXd& u,
+                    Eigen::VectorXd& y) {
   constexpr double kInside = 1e-9;
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(from.state_dim());
+  y.setZero(from.state_dim());
   auto weight = [&](Eigen::Index c) {
     const Eigen::Index p = tp[static_cast<std::size_t>(c)];
     return p < 0 ? 0.0 : u(p);
@@ -197,11 +197,20 @@ std::optional<Eigen::VectorXd> base_maximizer(const SetpointMode& from, const st
         y(e.coords[static_cast<std::size_t>(l)]) = v;
       }
     } else if (const auto* s = std::get_if<Ball>(&e.set)) {
-      Eigen::VectorXd g(d);
-      for (Eigen::Index l = 0; l < d; ++l) g(l) = weight(e.coords[static_cast<std::size_t>(l)]);
-      const double n = g.norm();
+      // The weights in an aligned stack buffer (the norm is Eigen's, as for a VectorXd): this
+      // runs for every sample an exit witness scans, and allocating the vector dominated it.
+      constexpr Eigen::Index kStack = 16;
+      alignas(16) double stack[kStack];
+      Eigen::VectorXd heap;
+      double* w = stack;
+      if (d > kStack) {
+        heap.resize(d);
+        w = heap.data();
+      }
+      for (Eigen::Index l = 0; l < d; ++l) w[l] = weight(e.coords[static_cast<std::size_t>(l)]);
+      const double n = Eigen::Map<const Eigen::VectorXd, Eigen::Aligned16>(w, d).norm();
       for (Eigen::Index l = 0; l < d; ++l)
-        y(e.coords[static_cast<std::size_t>(l)]) = s->center()(l) + (n > 0 ? s->radius() * (1.0 - kInside) * g(l) / n : 0.0);
+        y(e.coords[static_cast<std::size_t>(l)]) = s->center()(l) + (n > 0 ? s->radius() * (1.0 - kInside) * w[l] / n : 0.0);
     } else if (const auto* z = std::get_if<Zonotope>(&e.set)) {
       Eigen::VectorXd g(d);
       for (Eigen::Index l = 0; l < d; ++l) g(l) = weight(e.coords[static_cast<std::size_t>(l)]);
@@ -209,10 +218,10 @@ std::optional<Eigen::VectorXd> base_maximizer(const SetpointMode& from, const st
       const Eigen::VectorXd p = z->center() + z->generators() * beta;
       for (Eigen::Index l = 0; l < d; ++l) y(e.coords[static_cast<std::size_t>(l)]) = p(l);
     } else {
-      return std::nullopt;
+      return false;
     }
   }
-  return y;
+  return true;
 }
 
 // Σ_l coef_l [lo_l, hi_l] with interval coefficients; zero coefficients skipped.
@@ -383,6 +392,8 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
     }
     return false;
   };
+  Eigen::VectorXd u0(tube.k), u(tube.k), g(tube.m), yT(tube.k), y(from.state_dim());
+  Eigen::MatrixXd map_mid(tube.k, tube.m);
   for (std::size_t q = 0; q < table.xout_a.size(); ++q) {
     const Eigen::VectorXd& a = table.xout_a[q];
     int attempts = 0;
@@ -390,23 +401,23 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       // Cheap estimate first (double): the best initial state for this row at t_k. Candidate
       // directions: the row's own (Φ_kᵀ a), and the same tilted towards each outer row of S_j
       // so that coordinates the row does not care about keep the state away from S_j.
+      // (Workspace vectors: this estimate runs for up to thousands of samples per row.)
       const ModeTube::PhiView P = tube.phi(k);
-      const MatrixEnclosure M = tube.point_map(k);
-      const Eigen::VectorXd u0 = P.mid.transpose() * a;
+      u0.noalias() = P.mid.transpose() * a;
       const double scale = u0.cwiseAbs().maxCoeff();
       if (!(scale > 0)) continue;
-      const Eigen::VectorXd g = M.mid.transpose() * a;  // the row's coefficients on r_i
-      std::optional<Eigen::VectorXd> y;
-      Eigen::VectorXd yT(tube.k);
+      // The row's coefficients on r_i: a · M(t_k) with M.mid = E + Φ_k.mid S (as point_map).
+      map_mid.noalias() = P.mid * tube.S;
+      map_mid += tube.E;
+      g.noalias() = map_mid.transpose() * a;
       bool found = false;
       for (std::size_t c = 0; c <= table.out_a.size() && !found; ++c) {
-        Eigen::VectorXd u = u0;
+        u = u0;
         for (Eigen::Index i = 0; i < u.size(); ++i)
           if (std::abs(u(i)) < 1e-9 * scale) u(i) = 0.0;
         if (c > 0) u += (1e-6 * scale / std::max(table.out_a[c - 1].cwiseAbs().maxCoeff(), 1e-300)) * table.out_a[c - 1];
-        y = base_maximizer(from, tp, u);
-        if (!y) return std::nullopt;
-        for (Eigen::Index i = 0; i < tube.k; ++i) yT(i) = (*y)(from.tracked[static_cast<std::size_t>(i)]);
+        if (!base_maximizer(from, tp, u, y)) return std::nullopt;
+        for (Eigen::Index i = 0; i < tube.k; ++i) yT(i) = y(from.tracked[static_cast<std::size_t>(i)]);
         double est = a.dot(tube.offset) + u0.dot(yT - tube.offset);
         bool bounded = true;
         for (Eigen::Index l = 0; l < g.size(); ++l) {
@@ -431,7 +442,8 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       ++attempts;
       // Proof, in intervals: y in the base set, the trajectory outside X_i at t_k and outside
       // S_j on every segment of [0, t_k].
-      if (!contains(from.initial_base, *y).holds()) continue;
+      if (!contains(from.initial_base, y).holds()) continue;
+      const MatrixEnclosure M = tube.point_map(k);
       std::vector<Interval> d(static_cast<std::size_t>(tube.k));
       for (Eigen::Index i = 0; i < tube.k; ++i) d[static_cast<std::size_t>(i)] = Interval(yT(i)) - Interval(tube.offset(i));
       const auto mt = map_term(a, M, ri_lo, ri_hi);
@@ -440,12 +452,12 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       for (std::size_t s = 0; s < k && never_entered; ++s) never_entered = outside_target(s, d);
       if (!never_entered) continue;
       ExitWitness w;
-      w.x0 = *y + from.initial_shift * representative(ri_lo, ri_hi);
+      w.x0 = y + from.initial_shift * representative(ri_lo, ri_hi);
       w.reason = fmt::format(
           "with w = 0 admissible, the trajectory from the initial state y + shift r_{0} (y = [{1}], the same y for "
           "every r_{0} considered) leaves X_{0} by t = {2:.4g} s (outer row {3}) and stays outside the closure of "
           "S_{4}(r_{4}) on [0, {2:.4g}] s",
-          from.name, fmt::join(y->data(), y->data() + y->size(), ", "), tube.times[k], q, to.name);
+          from.name, fmt::join(y.data(), y.data() + y.size(), ", "), tube.times[k], q, to.name);
       return w;
     }
   }
