@@ -358,6 +358,14 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
   if (may_enter) {
     Eigen::VectorXd p(dims);
+    // r_i takes N^mi values and each comes back for every r_j of the grid (the first mi digits
+    // of idx): where the tube leaves X_i depends on r_i alone, so it is found once per value.
+    std::size_t ri_count = 1;
+    for (Eigen::Index l = 0; l < mi; ++l) ri_count *= static_cast<std::size_t>(N);
+    constexpr std::size_t kNotYet = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> x_fail(ri_count, kNotYet);
+    detail::ScanOptions scan_options;
+    scan_options.first_possible = false;  // only `entered` is used here
     RoundUpward up;
     for (std::size_t idx = 0; idx < total; ++idx) {
       std::size_t rem = idx;
@@ -377,7 +385,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           hopeless = detail::row_holds(T.eq_out, q, p.data(), p.data() + mi);
         if (hopeless) continue;
       }
-      if (detail::scan_point(T, p.data(), p.data() + mi, horizon).entered) good.push_back(p);
+      std::size_t& xf = x_fail[idx % ri_count];
+      if (xf == kNotYet) xf = detail::first_x_failure(T, p.data());
+      scan_options.x_fail = &xf;
+      if (detail::scan_point(T, p.data(), p.data() + mi, horizon, scan_options).entered) good.push_back(p);
     }
   }
   // 2b. A seed the grid may miss: r_i placing the equilibrium at the centre of S_j(r_j) (least

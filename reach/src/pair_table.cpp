@@ -446,49 +446,71 @@ bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const
   return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
 }
 
-PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon) {
-  PointScan ps;
-  const std::size_t K = t.samples;
-  // The point's terms [r_i, |r_i − o|, r_j, |r_j|] once (upward, as row_holds computes them), and
-  // each row then as the same sums in the same order: the same results as row_holds, bit for
-  // bit, without recomputing |r_i − o| per row.
-  const Eigen::Index mi = t.mi, mj = t.mj;
-  double f[64];
-  std::vector<double> f_heap;
-  double* fp = f;
-  if (2 * (mi + mj) > 64) {
-    f_heap.resize(static_cast<std::size_t>(2 * (mi + mj)));
-    fp = f_heap.data();
-  }
-  {
+namespace {
+// The point's terms [r_i, |r_i − o|, r_j, |r_j|] once (upward, as row_holds computes them), and
+// each row then as the same sums in the same order: the same results as row_holds, bit for bit,
+// without recomputing |r_i − o| per row. rj may be null (mj terms zero: the X_i rows).
+class PointTerms {
+ public:
+  PointTerms(const PairTable& t, const double* ri, const double* rj) : mi_(t.mi), mj_(t.mj) {
+    fp_ = stack_;
+    if (2 * (mi_ + mj_) > kStack) {
+      heap_.resize(static_cast<std::size_t>(2 * (mi_ + mj_)));
+      fp_ = heap_.data();
+    }
+    // (in and x share ri_origin: build finishes both with the tube's reference origin)
     const double* o = t.in.ri_origin.size() ? t.in.ri_origin.data() : nullptr;
-    for (Eigen::Index l = 0; l < mi; ++l) {
+    for (Eigen::Index l = 0; l < mi_; ++l) {
       const double ol = o ? o[l] : 0.0;
-      fp[l] = ri[l];
-      fp[mi + l] = std::max(ri[l] - ol, ol - ri[l]);
+      fp_[l] = ri[l];
+      fp_[mi_ + l] = std::max(ri[l] - ol, ol - ri[l]);
     }
-    for (Eigen::Index l = 0; l < mj; ++l) {
-      fp[2 * mi + l] = rj[l];
-      fp[2 * mi + mj + l] = std::abs(rj[l]);
+    for (Eigen::Index l = 0; l < mj_; ++l) {
+      fp_[2 * mi_ + l] = rj ? rj[l] : 0.0;
+      fp_[2 * mi_ + mj_ + l] = rj ? std::abs(rj[l]) : 0.0;
     }
   }
-  // (in and x share ri_origin: build finishes both with the tube's reference origin)
-  auto holds = [&](const LinearRows& rows, Eigen::Index row) {
+  bool holds(const LinearRows& rows, Eigen::Index row) const {
     const double* c = rows.coef.data() + row * rows.coef.cols();
     double s = 0.0;
-    for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * fp[l] + c[mi + l] * fp[mi + l];
-    for (Eigen::Index l = 0; l < mj; ++l) s += c[2 * mi + l] * fp[2 * mi + l] + c[2 * mi + mj + l] * fp[2 * mi + mj + l];
+    for (Eigen::Index l = 0; l < mi_; ++l) s += c[l] * fp_[l] + c[mi_ + l] * fp_[mi_ + l];
+    for (Eigen::Index l = 0; l < mj_; ++l) s += c[2 * mi_ + l] * fp_[2 * mi_ + l] + c[2 * mi_ + mj_ + l] * fp_[2 * mi_ + mj_ + l];
     const double r = rows.rhs(row);
     return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
-  };
-  // The entry row that failed last is tried first: failures persist from one sample to the next,
-  // and the verdict (all rows hold) does not depend on the order.
-  Eigen::Index first_in = 0;
-  auto x_ok = [&](std::size_t seg) {
+  }
+  bool x_ok(const PairTable& t, std::size_t seg) const {
     for (Eigen::Index q = 0; q < t.n_x; ++q)
       if (!holds(t.x, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
     return true;
-  };
+  }
+
+ private:
+  static constexpr Eigen::Index kStack = 64;
+  Eigen::Index mi_, mj_;
+  double stack_[kStack];
+  std::vector<double> heap_;
+  double* fp_;
+};
+}  // namespace
+
+std::size_t first_x_failure(const PairTable& t, const double* ri) {
+  // The X_i rows have zero r_j coefficients (build writes zeros there), so r_j = 0 gives the
+  // same sums as any r_j: s + 0·r_j = s.
+  const PointTerms pt(t, ri, nullptr);
+  const std::size_t K = t.samples;
+  for (std::size_t seg = 0; seg + 1 < K; ++seg)
+    if (!pt.x_ok(t, seg)) return seg;
+  return K == 0 ? 0 : K - 1;
+}
+
+PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon,
+                     const ScanOptions& options) {
+  PointScan ps;
+  const std::size_t K = t.samples;
+  const PointTerms pt(t, ri, rj);
+  // The entry row that failed last is tried first: failures persist from one sample to the next,
+  // and the verdict (all rows hold) does not depend on the order.
+  Eigen::Index first_in = 0;
   std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) {
@@ -500,24 +522,32 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       ps.horizon_reached = true;
       break;
     }
-    bool xfail = false;
-    while (checked_x < need) {
-      if (!x_ok(checked_x)) {
-        xfail = true;
+    if (options.x_fail) {
+      if (need > *options.x_fail) {
+        ps.x_failed = true;
+        ps.x_fail_segment = *options.x_fail;
         break;
       }
-      ++checked_x;
-    }
-    if (xfail) {
-      ps.x_failed = true;
-      ps.x_fail_segment = checked_x;
-      break;
+    } else {
+      bool xfail = false;
+      while (checked_x < need) {
+        if (!pt.x_ok(t, checked_x)) {
+          xfail = true;
+          break;
+        }
+        ++checked_x;
+      }
+      if (xfail) {
+        ps.x_failed = true;
+        ps.x_fail_segment = checked_x;
+        break;
+      }
     }
     if (!t.time_ok[s]) continue;
     const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
-    bool all = t.n_in == 0 || holds(t.in, base + first_in);
+    bool all = t.n_in == 0 || pt.holds(t.in, base + first_in);
     for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !holds(t.in, base + q)) {
+      if (q != first_in && !pt.holds(t.in, base + q)) {
         all = false;
         first_in = q;
       }
@@ -528,6 +558,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
     }
   }
   if (!ps.x_failed && !ps.entered && !ps.horizon_reached) ps.horizon_reached = true;
+  if (!options.first_possible) return ps;
   // First segment not proven disjoint from the closure of S_j.
   const std::size_t last = ps.entered ? ps.entry_sample : K - 1;
   ps.first_possible = last;

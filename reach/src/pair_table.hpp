@@ -119,8 +119,22 @@ struct PointScan {
   bool horizon_reached = false;
 };
 
+/// What a scan may skip (the grid of analyse_pair asks for `entered` only).
+struct ScanOptions {
+  /// first_x_failure(t, r_i), computed before (the X_i rows do not involve r_j: one value
+  /// serves every r_j of a grid); null: the scan checks the X_i rows itself.
+  const std::size_t* x_fail = nullptr;
+  /// Compute PointScan::first_possible (a pass over the S_j rows up to the entry).
+  bool first_possible = true;
+};
+
 /// Scans the table for one pair (r_i, r_j) up to the given horizon (seconds). Must be called
 /// with the rounding mode upward (RoundUpward guard), for speed in sweeps.
-PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon);
+PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon,
+                     const ScanOptions& options = {});
+
+/// The first segment of the table on which X_i is not shown for r_i (t.samples − 1 when it is
+/// shown on all of them), as scan_point finds it. Upward rounding, as scan_point.
+std::size_t first_x_failure(const PairTable& t, const double* ri);
 
 }  // namespace switchyard::reach::detail
