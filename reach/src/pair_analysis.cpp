@@ -56,18 +56,37 @@ struct BoxScan {
   std::size_t first_possible = 0;
 };
 
+// What scan_box found out about the X_i rows for one r_i box. Those rows have zero r_j
+// coefficients (term_max of 0, 0 is 0 on any interval), so their verdicts depend on the r_i box
+// alone: growing an r_j face, or scanning the same r_i box again, starts where the last scan
+// stopped.
+struct XProgress {
+  Eigen::VectorXd lo_i, hi_i;  // the r_i box (size 0: nothing known yet)
+  std::size_t shown = 0;       // segments [0, shown) shown inside X_i
+  bool failed = false;         // and segment `shown` could not be shown
+};
+
 // Like scan_point, for a whole box (inside RoundUpward).
-BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
+BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress* xp = nullptr) {
   BoxScan bs;
   const std::size_t K = t.samples;
   std::size_t checked_x = 0;
+  bool x_known_failed = false;
+  if (xp) {
+    if (xp->lo_i.size() == b.lo_i.size() && xp->lo_i == b.lo_i && xp->hi_i == b.hi_i) {
+      checked_x = xp->shown;
+      x_known_failed = xp->failed;
+    } else {
+      *xp = XProgress{b.lo_i, b.hi_i, 0, false};
+    }
+  }
   Eigen::Index first_in = 0;
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
-    bool xfail = false;
-    while (checked_x < need) {
+    bool xfail = x_known_failed && checked_x < need;
+    while (!xfail && checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
         if (!box_row_holds(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q, b)) {
           xfail = true;
@@ -75,6 +94,10 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon) {
         }
       if (xfail) break;
       ++checked_x;
+    }
+    if (xp) {
+      xp->shown = checked_x;
+      xp->failed = xfail;
     }
     if (xfail) break;
     if (!t.time_ok[s]) continue;
@@ -466,9 +489,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   Eigen::VectorXd full_lo(dims), full_hi(dims);
   full_lo << Ri.lower(), Rj.lower();
   full_hi << Ri.upper(), Rj.upper();
+  XProgress x_progress;
   auto box_ok = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
     RoundUpward up;
-    return scan_box(T, split(lo, hi), horizon).entered;
+    return scan_box(T, split(lo, hi), horizon, &x_progress).entered;
   };
   // Grows each face outward (towards the reference box, or to infinity when the capped grid
   // touched an unbounded side), keeping the box proven consistent. The rows are monotone in each
