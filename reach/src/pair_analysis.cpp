@@ -409,7 +409,12 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         if (hopeless) continue;
       }
       std::size_t& xf = x_fail[idx % ri_count];
-      if (xf == kNotYet) xf = detail::first_x_failure(T, p.data());
+      if (xf == kNotYet) {
+        // Other targets of this tube may have met this r_i already (their grids share values).
+        const auto known = T.x_failures ? T.x_failures->find(p.data(), mi) : std::nullopt;
+        xf = known ? *known : detail::first_x_failure(T, p.data());
+        if (!known && T.x_failures) T.x_failures->insert(p.data(), mi, xf);
+      }
       scan_options.x_fail = &xf;
       if (detail::scan_point(T, p.data(), p.data() + mi, horizon, scan_options).entered) good.push_back(p);
     }

@@ -667,6 +667,12 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     table = build(from, to, tube, true);
   }
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
+  if (!table->split) {
+    // The X_i rows depend on the tube, on `from` and on mj only (their r_j columns are zero).
+    auto& shared = tube.cache->x_failures[fingerprint(from) + "|" + std::to_string(table->mj)];
+    if (!shared) shared = std::make_shared<XFailureCache>();
+    table->x_failures = shared;
+  }
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
   (void)inserted;
   return it->second;

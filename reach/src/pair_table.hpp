@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,26 @@ struct LinearRows {
   Eigen::VectorXd rhs;
   std::vector<char> strict;
   Eigen::Index rows() const { return rhs.size(); }
+};
+
+/// first_x_failure per r_i, shared by the tables whose X_i rows are the same: every target of
+/// one tube (and one `from` mode) with the same reference dimension mj. Thread-safe.
+class XFailureCache {
+ public:
+  std::optional<std::size_t> find(const double* ri, Eigen::Index mi) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = known_.find(std::vector<double>(ri, ri + mi));
+    if (it == known_.end()) return std::nullopt;
+    return it->second;
+  }
+  void insert(const double* ri, Eigen::Index mi, std::size_t segment) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    known_.emplace(std::vector<double>(ri, ri + mi), segment);
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, std::size_t> known_;
 };
 
 struct PairTable {
@@ -67,6 +88,9 @@ struct PairTable {
   // Built from the part of S_i outside S_j (outside_part); the rest entered at t = 0.
   bool split = false;
   std::string split_note;
+  // Shared with the tube's other tables of the same X_i rows (null: not shared, e.g. a split
+  // table, whose tube is its own).
+  std::shared_ptr<XFailureCache> x_failures;
 };
 
 /// A tube's sets along the coordinate axes, at every sample: what every target with
@@ -83,6 +107,7 @@ struct AxisSamples {
 struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
+  std::map<std::string, std::shared_ptr<XFailureCache>> x_failures;  // by fingerprint(from) | mj
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
 };
