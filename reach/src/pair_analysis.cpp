@@ -39,16 +39,51 @@ struct RefBox {
   Eigen::VectorXd lo_i, hi_i, lo_j, hi_j;
 };
 
-bool box_row_holds(const LinearRows& L, Eigen::Index row, const RefBox& b) {
-  const double* c = L.coef.data() + row * L.coef.cols();
-  const Eigen::Index mi = L.mi, mj = L.mj;
-  double s = 0.0;
-  for (Eigen::Index l = 0; l < mi; ++l) s += term_max(c[l], c[mi + l], b.lo_i(l), b.hi_i(l), L.ri_origin(l));
-  for (Eigen::Index l = 0; l < mj; ++l) s += term_max(c[2 * mi + l], c[2 * mi + mj + l], b.lo_j(l), b.hi_j(l));
-  if (std::isnan(s)) return false;
-  const double r = L.rhs(row);
-  return L.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
-}
+// Whether a row holds on a whole box: upper(Σ_l term_max(...)) against the row's rhs. The box's
+// ends and their distances |x − o| are computed once (upward, as term_max computes them), so
+// each row is the same sums, bit for bit, without recomputing them; unbounded ends take
+// term_max itself. The rows of one table share ri_origin (build finishes
+// in, x and out with the tube's reference origin).
+class BoxTerms {
+ public:
+  BoxTerms(const RefBox& b, const Eigen::VectorXd& origin) : mi_(b.lo_i.size()), mj_(b.lo_j.size()) {
+    const Eigen::Index n = mi_ + mj_;
+    lo_.resize(static_cast<std::size_t>(n));
+    hi_ = alo_ = ahi_ = o_ = lo_;
+    finite_ = true;
+    for (Eigen::Index l = 0; l < n; ++l) {
+      const bool on_i = l < mi_;
+      const double lo = on_i ? b.lo_i(l) : b.lo_j(l - mi_), hi = on_i ? b.hi_i(l) : b.hi_j(l - mi_);
+      const double o = on_i ? origin(l) : 0.0;
+      const auto u = static_cast<std::size_t>(l);
+      lo_[u] = lo;
+      hi_[u] = hi;
+      o_[u] = o;
+      alo_[u] = std::max(lo - o, o - lo);
+      ahi_[u] = std::max(hi - o, o - hi);
+      finite_ = finite_ && std::isfinite(lo) && std::isfinite(hi);
+    }
+  }
+  bool holds(const LinearRows& L, Eigen::Index row) const {
+    const double* c = L.coef.data() + row * L.coef.cols();
+    double s = 0.0;
+    for (Eigen::Index l = 0; l < mi_; ++l) s += term(c[l], c[mi_ + l], l);
+    for (Eigen::Index l = 0; l < mj_; ++l) s += term(c[2 * mi_ + l], c[2 * mi_ + mj_ + l], mi_ + l);
+    if (std::isnan(s)) return false;
+    const double r = L.rhs(row);
+    return L.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
+  }
+
+ private:
+  double term(double c, double d, Eigen::Index l) const {
+    const auto u = static_cast<std::size_t>(l);
+    if (!finite_) return term_max(c, d, lo_[u], hi_[u], o_[u]);
+    return std::max(c * lo_[u] + d * alo_[u], c * hi_[u] + d * ahi_[u]);
+  }
+  Eigen::Index mi_, mj_;
+  std::vector<double> lo_, hi_, alo_, ahi_, o_;
+  bool finite_;
+};
 
 struct BoxScan {
   bool entered = false;
@@ -70,6 +105,7 @@ struct XProgress {
 BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress* xp = nullptr) {
   BoxScan bs;
   const std::size_t K = t.samples;
+  const BoxTerms bt(b, t.in.ri_origin);
   std::size_t checked_x = 0;
   bool x_known_failed = false;
   if (xp) {
@@ -88,7 +124,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     bool xfail = x_known_failed && checked_x < need;
     while (!xfail && checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!box_row_holds(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q, b)) {
+        if (!bt.holds(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
           xfail = true;
           break;
         }
@@ -103,9 +139,9 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     if (!t.time_ok[s]) continue;
     // The entry row that failed last first (as in scan_point; the order does not matter).
     const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
-    bool all = t.n_in == 0 || box_row_holds(t.in, base + first_in, b);
+    bool all = t.n_in == 0 || bt.holds(t.in, base + first_in);
     for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !box_row_holds(t.in, base + q, b)) {
+      if (q != first_in && !bt.holds(t.in, base + q)) {
         all = false;
         first_in = q;
       }
@@ -120,7 +156,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     for (std::size_t seg = 0; seg < bs.entry_sample; ++seg) {
       bool disjoint = false;
       for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q)
-        disjoint = box_row_holds(t.out, static_cast<Eigen::Index>(seg) * t.n_out + q, b);
+        disjoint = bt.holds(t.out, static_cast<Eigen::Index>(seg) * t.n_out + q);
       if (!disjoint) {
         bs.first_possible = seg;
         break;
@@ -390,13 +426,17 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     detail::ScanOptions scan_options;
     scan_options.first_possible = false;  // only `entered` is used here
     RoundUpward up;
+    // The N values of each coordinate, once (the same expression as per point before).
+    Eigen::MatrixXd values(N, dims);
+    for (Eigen::Index l = 0; l < dims; ++l)
+      for (int q = 0; q < N; ++q)
+        values(q, l) = std::clamp(glo(l) + (ghi(l) - glo(l)) * static_cast<double>(q) / static_cast<double>(N - 1),
+                                  glo(l), ghi(l));
     for (std::size_t idx = 0; idx < total; ++idx) {
       std::size_t rem = idx;
       for (Eigen::Index l = 0; l < dims; ++l) {
-        const auto q = static_cast<double>(rem % static_cast<std::size_t>(N));
+        p(l) = values(static_cast<Eigen::Index>(rem % static_cast<std::size_t>(N)), l);
         rem /= static_cast<std::size_t>(N);
-        p(l) = glo(l) + (ghi(l) - glo(l)) * q / static_cast<double>(N - 1);
-        p(l) = std::clamp(p(l), glo(l), ghi(l));
       }
       // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
       // (the table's precomputed rows of the equilibrium witness, evaluated upward).

@@ -224,6 +224,57 @@ bool base_maximizer(const SetpointMode& from, const std::vector<Eigen::Index>& t
   return true;
 }
 
+// An upper bound of  base + max over y in the base set of u · y_T + (g · r_i at the r_i the
+// estimate uses), plus a relative 1e-12 (so that below b it is below every estimate computed in
+// exit_witness_box in floating point); +inf when the base set is unbounded in direction u or
+// has blocks other than boxes and balls, −inf when the estimate's r_i is unbounded.
+double estimate_cap(const SetpointMode& from, const std::vector<Eigen::Index>& tp, const Eigen::VectorXd& u,
+                    double base, const Eigen::VectorXd& g, const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi) {
+  double cap = base, mag = std::abs(base);
+  auto weight = [&](Eigen::Index c) {
+    const Eigen::Index p = tp[static_cast<std::size_t>(c)];
+    return p < 0 ? 0.0 : u(p);
+  };
+  for (const auto& e : from.initial_base.blocks()) {
+    const auto d = static_cast<Eigen::Index>(e.coords.size());
+    if (const auto* b = std::get_if<Box>(&e.set)) {
+      for (Eigen::Index l = 0; l < d; ++l) {
+        const double w = weight(e.coords[static_cast<std::size_t>(l)]);
+        if (w == 0.0) continue;
+        const double v = w > 0 ? w * b->upper()(l) : w * b->lower()(l);
+        if (!std::isfinite(v)) return kInf;
+        cap += v;
+        mag += std::abs(v);
+      }
+    } else if (const auto* s = std::get_if<Ball>(&e.set)) {
+      double sq = 0.0;
+      for (Eigen::Index l = 0; l < d; ++l) {
+        const double w = weight(e.coords[static_cast<std::size_t>(l)]);
+        const double v = w * s->center()(l);
+        cap += v;
+        mag += std::abs(v);
+        sq += w * w;
+      }
+      const double v = s->radius() * std::sqrt(sq);
+      cap += v;
+      mag += v;
+    } else {
+      return kInf;
+    }
+  }
+  // The r_i part as the estimate takes it (the r_i of the box that helps the row least); an
+  // unbounded one makes every estimate fail, so nothing can pass.
+  for (Eigen::Index l = 0; l < g.size(); ++l) {
+    if (g(l) == 0.0) continue;
+    const double r = g(l) > 0 ? ri_lo(l) : ri_hi(l);
+    if (!std::isfinite(r)) return -kInf;
+    const double v = g(l) * r;
+    cap += v;
+    mag += std::abs(v);
+  }
+  return cap + 1e-12 * (mag + 1.0);
+}
+
 // Σ_l coef_l [lo_l, hi_l] with interval coefficients; zero coefficients skipped.
 std::optional<Interval> coef_over_box(const std::vector<Interval>& coef, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
   Interval s(0.0);
@@ -410,6 +461,13 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       map_mid.noalias() = P.mid * tube.S;
       map_mid += tube.E;
       g.noalias() = map_mid.transpose() * a;
+      // Every candidate below puts y in the base set, so its estimate u0 · (y_T − offset) + ...
+      // is at most the same sum with the base set's support in direction u0: when that bound is
+      // clearly below the row's b (a relative 1e-12 margin, far above the rounding of either
+      // sum), no candidate can pass and the sample is skipped without computing them.
+      if (const double cap = estimate_cap(from, tp, u0, a.dot(tube.offset) - u0.dot(tube.offset), g, ri_lo, ri_hi);
+          cap < table.xout_b[q])
+        continue;
       bool found = false;
       for (std::size_t c = 0; c <= table.out_a.size() && !found; ++c) {
         u = u0;
