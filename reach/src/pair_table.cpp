@@ -147,6 +147,24 @@ struct RowBuilder {
   }
 };
 
+// support_upper of the tube's point sets (segments = false) or segment sets (true) in
+// direction a at every sample, from the tube's cache (computed on first use; thread-safe: two
+// threads may both compute it, the values are the same).
+std::shared_ptr<const std::vector<double>> sample_supports(const ModeTube& tube, const AxisSamples& shared,
+                                                           bool segments, const Eigen::VectorXd& a) {
+  auto key = std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size()));
+  {
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    auto it = tube.cache->supports.find(key);
+    if (it != tube.cache->supports.end()) return it->second;
+  }
+  const std::vector<Zonotope>& sets = segments ? shared.seg_sets : shared.point_sets;
+  auto sup = std::make_shared<std::vector<double>>(sets.size());
+  for (std::size_t s = 0; s < sets.size(); ++s) (*sup)[s] = support_upper(sets[s], a);
+  std::lock_guard<std::mutex> lock(tube.cache->mutex);
+  return tube.cache->supports.emplace(std::move(key), std::move(sup)).first->second;
+}
+
 std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
@@ -342,6 +360,13 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   const AxisSamples* shared = !ax && use_axis ? &axis_samples(tube) : nullptr;
   std::optional<Zonotope> Zloc, Zsloc;
   std::optional<MatrixEnclosure> Mloc, Msloc;
+  // With the shared samples, each row's supports over all samples come from the tube's cache.
+  std::vector<std::shared_ptr<const std::vector<double>>> in_sup, x_sup, out_sup;
+  if (shared) {
+    for (const auto& r : tr.inner) in_sup.push_back(sample_supports(tube, *shared, false, r.a));
+    for (const auto& r : xr.inner) x_sup.push_back(sample_supports(tube, *shared, true, r.a));
+    for (std::size_t q = 0; q < tr.outer.size(); ++q) out_sup.push_back(sample_supports(tube, *shared, true, out_neg_a[q]));
+  }
   for (std::size_t s = 0; s < K && !ax; ++s) {
     if (!shared) {
       Zloc = tube.point_set(s);
@@ -351,7 +376,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     const MatrixEnclosure& M = shared ? shared->point_map[s] : *Mloc;
     for (std::size_t q = 0; q < tr.inner.size(); ++q) {
       const auto& r = tr.inner[q];
-      const double sup = support_upper(*Z, r.a);
+      const double sup = shared ? (*in_sup[q])[s] : support_upper(*Z, r.a);
       lin_terms(M, r.a, alpha, di);
       double rhs;
       {
@@ -403,7 +428,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       const MatrixEnclosure& Ms = shared ? shared->seg_map[s] : *Msloc;
       for (std::size_t q = 0; q < xr.inner.size(); ++q) {
         const auto& r = xr.inner[q];
-        const double sup = support_upper(*Zs, r.a);
+        const double sup = shared ? (*x_sup[q])[s] : support_upper(*Zs, r.a);
         lin_terms(Ms, r.a, alpha, di);
         double rhs;
         {
@@ -415,7 +440,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       for (std::size_t q = 0; q < tr.outer.size(); ++q) {
         const auto& r = tr.outer[q];
         // a lower bound of min over Zs of a·x
-        const double low = -support_upper(*Zs, out_neg_a[q]);
+        const double low = -(shared ? (*out_sup[q])[s] : support_upper(*Zs, out_neg_a[q]));
         lin_terms(Ms, r.a, alpha, di);
         double rhs;
         {

@@ -108,6 +108,9 @@ struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
   std::map<std::string, std::shared_ptr<XFailureCache>> x_failures;  // by fingerprint(from) | mj
+  // support_upper of the point sets (false) or segment sets (true) in a direction, at every
+  // sample: targets of equal geometry (the 32-gons of equal balls) share their rows' supports.
+  std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const std::vector<double>>> supports;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
 };
