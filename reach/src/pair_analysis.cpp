@@ -73,6 +73,16 @@ class BoxTerms {
     const double r = L.rhs(row);
     return L.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
   }
+  /// Σ of the row's terms over every coordinate of (r_i, r_j) but `skip`, in the same order.
+  double sum_except(const LinearRows& L, Eigen::Index row, Eigen::Index skip) const {
+    const double* c = L.coef.data() + row * L.coef.cols();
+    double s = 0.0;
+    for (Eigen::Index l = 0; l < mi_; ++l)
+      if (l != skip) s += term(c[l], c[mi_ + l], l);
+    for (Eigen::Index l = 0; l < mj_; ++l)
+      if (mi_ + l != skip) s += term(c[2 * mi_ + l], c[2 * mi_ + mj_ + l], mi_ + l);
+    return s;
+  }
 
  private:
   double term(double c, double d, Eigen::Index l) const {
@@ -193,13 +203,10 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
   const Eigen::VectorXd& hi = on_i ? b.hi_i : b.hi_j;
   const double cur = upper ? hi(ci) : lo(ci);
   const double fixed = upper ? lo(ci) : hi(ci);
+  const BoxTerms bt(b, t.in.ri_origin);  // (round to nearest, as this proposal is computed)
   auto threshold = [&](const LinearRows& L, Eigen::Index row) {
     const double* c = L.coef.data() + row * L.coef.cols();
-    double rest = 0.0;
-    for (Eigen::Index q = 0; q < mi; ++q)
-      if (!(on_i && q == ci)) rest += term_max(c[q], c[mi + q], b.lo_i(q), b.hi_i(q), L.ri_origin(q));
-    for (Eigen::Index q = 0; q < mj; ++q)
-      if (on_i || q != ci) rest += term_max(c[2 * mi + q], c[2 * mi + mj + q], b.lo_j(q), b.hi_j(q));
+    const double rest = bt.sum_except(L, row, l);
     const double cl = on_i ? c[ci] : c[2 * mi + ci];
     const double dl = on_i ? c[mi + ci] : c[2 * mi + mj + ci];
     const double ol = on_i ? L.ri_origin(ci) : 0.0;
