@@ -174,16 +174,19 @@ bool ranges_inside(const std::vector<Range>& h, const ProductSet& inner, const E
   return true;
 }
 
+// u's entry for state coordinate c (0 for coordinates the mode does not track).
+double tracked_weight(const std::vector<Eigen::Index>& tp, const Eigen::VectorXd& u, Eigen::Index c) {
+  const Eigen::Index p = tp[static_cast<std::size_t>(c)];
+  return p < 0 ? 0.0 : u(p);
+}
+
 // A point of the base set, interior to open blocks, that (nearly) maximises u · y_T; free
 // coordinates 0, written to y. False for polytope blocks.
 bool base_maximizer(const SetpointMode& from, const std::vector<Eigen::Index>& tp, const Eigen::VectorXd& u,
                     Eigen::VectorXd& y) {
   constexpr double kInside = 1e-9;
   y.setZero(from.state_dim());
-  auto weight = [&](Eigen::Index c) {
-    const Eigen::Index p = tp[static_cast<std::size_t>(c)];
-    return p < 0 ? 0.0 : u(p);
-  };
+  auto weight = [&](Eigen::Index c) { return tracked_weight(tp, u, c); };
   for (const auto& e : from.initial_base.blocks()) {
     const auto d = static_cast<Eigen::Index>(e.coords.size());
     if (const auto* b = std::get_if<Box>(&e.set)) {
@@ -231,10 +234,7 @@ bool base_maximizer(const SetpointMode& from, const std::vector<Eigen::Index>& t
 double estimate_cap(const SetpointMode& from, const std::vector<Eigen::Index>& tp, const Eigen::VectorXd& u,
                     double base, const Eigen::VectorXd& g, const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi) {
   double cap = base, mag = std::abs(base);
-  auto weight = [&](Eigen::Index c) {
-    const Eigen::Index p = tp[static_cast<std::size_t>(c)];
-    return p < 0 ? 0.0 : u(p);
-  };
+  auto weight = [&](Eigen::Index c) { return tracked_weight(tp, u, c); };
   for (const auto& e : from.initial_base.blocks()) {
     const auto d = static_cast<Eigen::Index>(e.coords.size());
     if (const auto* b = std::get_if<Box>(&e.set)) {
