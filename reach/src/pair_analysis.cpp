@@ -134,7 +134,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     bool xfail = x_known_failed && checked_x < need;
     while (!xfail && checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!bt.holds(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
+        if (!bt.holds(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
           xfail = true;
           break;
         }
@@ -225,7 +225,7 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     if (need > K - 1) break;
     while (checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        x_prefix = std::min(x_prefix, threshold(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
+        x_prefix = std::min(x_prefix, threshold(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
       ++checked_x;
     }
     if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
@@ -267,7 +267,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     if (need > K - 1) return false;
     for (; checked_x < need; ++checked_x)
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!row_may_hold(t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
+        if (!row_may_hold(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
     if (!t.time_ok[s]) continue;
     bool all = true;
     for (Eigen::Index q = 0; q < t.n_in && all; ++q) all = row_may_hold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q);

@@ -165,7 +165,10 @@ std::shared_ptr<const std::vector<double>> sample_supports(const ModeTube& tube,
   return tube.cache->supports.emplace(std::move(key), std::move(sup)).first->second;
 }
 
-std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis) {
+// known_x: the X_i rows of this tube and `from`, from an earlier table (they do not depend on
+// the target); null: they are built here.
+std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis,
+                                 std::shared_ptr<const LinearRows> known_x = nullptr) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
@@ -259,7 +262,8 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   T->n_out = static_cast<Eigen::Index>(tr.outer.size());
   T->time_ok.assign(K, 1);
   in.reserve(static_cast<Eigen::Index>(K) * T->n_in);
-  xs.reserve(static_cast<Eigen::Index>(K) * T->n_x);
+  const std::size_t x_rows = known_x ? 0 : xr.inner.size();  // X_i rows to build
+  xs.reserve(static_cast<Eigen::Index>(K) * static_cast<Eigen::Index>(x_rows));
   outs.reserve(static_cast<Eigen::Index>(K) * T->n_out);
   // α = M.midᵀ a (round to nearest), d_i = |M.rad|ᵀ|a| + γ |M.mid|ᵀ|a| (upward), into the
   // caller's vectors: the numbers of abs_t_mul, without its temporaries.
@@ -346,7 +350,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
                 tr.inner[q].strict);
       if (s + 1 == K) continue;
       const MatrixEnclosure& Ms = ax->seg_map[s];
-      for (std::size_t q = 0; q < xr.inner.size(); ++q)
+      for (std::size_t q = 0; q < x_rows; ++q)
         add_row(xs, Ms, x_axis[q], axis_support(ax->seg_hi, ax->seg_lo, s, x_axis[q]), xr.inner[q], 1.0,
                 xr.inner[q].strict);
       for (std::size_t q = 0; q < tr.outer.size(); ++q) {
@@ -364,7 +368,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   std::vector<std::shared_ptr<const std::vector<double>>> in_sup, x_sup, out_sup;
   if (shared) {
     for (const auto& r : tr.inner) in_sup.push_back(sample_supports(tube, *shared, false, r.a));
-    for (const auto& r : xr.inner) x_sup.push_back(sample_supports(tube, *shared, true, r.a));
+    for (std::size_t q = 0; q < x_rows; ++q) x_sup.push_back(sample_supports(tube, *shared, true, xr.inner[q].a));
     for (std::size_t q = 0; q < tr.outer.size(); ++q) out_sup.push_back(sample_supports(tube, *shared, true, out_neg_a[q]));
   }
   for (std::size_t s = 0; s < K && !ax; ++s) {
@@ -426,7 +430,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       }
       const Zonotope* Zs = shared ? &shared->seg_sets[s] : &*Zsloc;
       const MatrixEnclosure& Ms = shared ? shared->seg_map[s] : *Msloc;
-      for (std::size_t q = 0; q < xr.inner.size(); ++q) {
+      for (std::size_t q = 0; q < x_rows; ++q) {
         const auto& r = xr.inner[q];
         const double sup = shared ? (*x_sup[q])[s] : support_upper(*Zs, r.a);
         lin_terms(Ms, r.a, alpha, di);
@@ -453,7 +457,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     }
   }
   T->in = in.finish(tube.reference_origin);
-  T->x = xs.finish(tube.reference_origin);
+  T->x = known_x ? std::move(known_x) : std::make_shared<const LinearRows>(xs.finish(tube.reference_origin));
   T->out = outs.finish(tube.reference_origin);
   return T;
 }
@@ -505,7 +509,7 @@ class PointTerms {
   }
   bool x_ok(const PairTable& t, std::size_t seg) const {
     for (Eigen::Index q = 0; q < t.n_x; ++q)
-      if (!holds(t.x, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
+      if (!holds(*t.x, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
     return true;
   }
 
@@ -689,15 +693,23 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     table->split = true;
     table->split_note = std::move(note);
   } else {
-    table = build(from, to, tube, true);
-  }
-  std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  if (!table->split) {
-    // The X_i rows depend on the tube, on `from` and on mj only (their r_j columns are zero).
-    auto& shared = tube.cache->x_failures[fingerprint(from) + "|" + std::to_string(table->mj)];
+    // The X_i rows depend on the tube, on `from` and on mj only (their r_j columns are zero):
+    // one copy, and one XFailureCache, serve all of the tube's unsplit tables with that mj.
+    const std::string x_key = fingerprint(from) + "|" + std::to_string(to.reference_dim());
+    std::shared_ptr<const LinearRows> known_x;
+    {
+      std::lock_guard<std::mutex> lock(tube.cache->mutex);
+      auto it = tube.cache->x_rows.find(x_key);
+      if (it != tube.cache->x_rows.end()) known_x = it->second;
+    }
+    table = build(from, to, tube, true, known_x);
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    tube.cache->x_rows.emplace(x_key, table->x);
+    auto& shared = tube.cache->x_failures[x_key];
     if (!shared) shared = std::make_shared<XFailureCache>();
     table->x_failures = shared;
   }
+  std::lock_guard<std::mutex> lock(tube.cache->mutex);
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
   (void)inserted;
   return it->second;

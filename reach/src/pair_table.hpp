@@ -63,9 +63,10 @@ struct PairTable {
   Eigen::Index n_in = 0;
   LinearRows in;
   std::vector<char> time_ok;
-  // X_i on segment k: all rows [k * n_x, (k+1) * n_x) hold.
+  // X_i on segment k: all rows [k * n_x, (k+1) * n_x) hold. Shared by the tube's tables of
+  // the same `from` and mj (the rows do not depend on the target).
   Eigen::Index n_x = 0;
-  LinearRows x;
+  std::shared_ptr<const LinearRows> x = std::make_shared<const LinearRows>();
   // Disjoint from the closure of S_j on segment k: some row [k * n_out, ...) holds.
   Eigen::Index n_out = 0;
   LinearRows out;
@@ -108,6 +109,7 @@ struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
   std::map<std::string, std::shared_ptr<XFailureCache>> x_failures;  // by fingerprint(from) | mj
+  std::map<std::string, std::shared_ptr<const LinearRows>> x_rows;     // the same key
   // support_upper of the point sets (false) or segment sets (true) in a direction, at every
   // sample: targets of equal geometry (the 32-gons of equal balls) share their rows' supports.
   std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const std::vector<double>>> supports;
