@@ -134,7 +134,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     bool xfail = x_known_failed && checked_x < need;
     while (!xfail && checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!bt.holds(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
+        if (!bt.holds(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
           xfail = true;
           break;
         }
@@ -225,7 +225,7 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     if (need > K - 1) break;
     while (checked_x < need) {
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        x_prefix = std::min(x_prefix, threshold(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
+        x_prefix = std::min(x_prefix, threshold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
       ++checked_x;
     }
     if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
@@ -267,7 +267,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     if (need > K - 1) return false;
     for (; checked_x < need; ++checked_x)
       for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!row_may_hold(*t.x, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
+        if (!row_may_hold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
     if (!t.time_ok[s]) continue;
     bool all = true;
     for (Eigen::Index q = 0; q < t.n_in && all; ++q) all = row_may_hold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q);
@@ -458,9 +458,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       std::size_t& xf = x_fail[idx % ri_count];
       if (xf == kNotYet) {
         // Other targets of this tube may have met this r_i already (their grids share values).
-        const auto known = T.x_failures ? T.x_failures->find(p.data(), mi) : std::nullopt;
+        const auto known = T.x->failures.find(p.data(), mi);
         xf = known ? *known : detail::first_x_failure(T, p.data());
-        if (!known && T.x_failures) T.x_failures->insert(p.data(), mi, xf);
+        if (!known) T.x->failures.insert(p.data(), mi, xf);
       }
       scan_options.x_fail = &xf;
       if (detail::scan_point(T, p.data(), p.data() + mi, horizon, scan_options).entered) good.push_back(p);

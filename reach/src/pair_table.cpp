@@ -168,7 +168,7 @@ std::shared_ptr<const std::vector<double>> sample_supports(const ModeTube& tube,
 // known_x: the X_i rows of this tube and `from`, from an earlier table (they do not depend on
 // the target); null: they are built here.
 std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis,
-                                 std::shared_ptr<const LinearRows> known_x = nullptr) {
+                                 std::shared_ptr<const XRows> known_x = nullptr) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
@@ -457,7 +457,13 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     }
   }
   T->in = in.finish(tube.reference_origin);
-  T->x = known_x ? std::move(known_x) : std::make_shared<const LinearRows>(xs.finish(tube.reference_origin));
+  if (known_x) {
+    T->x = std::move(known_x);
+  } else {
+    auto x = std::make_shared<XRows>();
+    x->rows = xs.finish(tube.reference_origin);
+    T->x = std::move(x);
+  }
   T->out = outs.finish(tube.reference_origin);
   return T;
 }
@@ -509,7 +515,7 @@ class PointTerms {
   }
   bool x_ok(const PairTable& t, std::size_t seg) const {
     for (Eigen::Index q = 0; q < t.n_x; ++q)
-      if (!holds(*t.x, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
+      if (!holds(t.x->rows, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
     return true;
   }
 
@@ -694,9 +700,9 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     table->split_note = std::move(note);
   } else {
     // The X_i rows depend on the tube, on `from` and on mj only (their r_j columns are zero):
-    // one copy, and one XFailureCache, serve all of the tube's unsplit tables with that mj.
+    // one copy (with its XFailureCache) serves all of the tube's unsplit tables with that mj.
     const std::string x_key = fingerprint(from) + "|" + std::to_string(to.reference_dim());
-    std::shared_ptr<const LinearRows> known_x;
+    std::shared_ptr<const XRows> known_x;
     {
       std::lock_guard<std::mutex> lock(tube.cache->mutex);
       auto it = tube.cache->x_rows.find(x_key);
@@ -705,9 +711,6 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     table = build(from, to, tube, true, known_x);
     std::lock_guard<std::mutex> lock(tube.cache->mutex);
     tube.cache->x_rows.emplace(x_key, table->x);
-    auto& shared = tube.cache->x_failures[x_key];
-    if (!shared) shared = std::make_shared<XFailureCache>();
-    table->x_failures = shared;
   }
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));

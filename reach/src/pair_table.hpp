@@ -35,8 +35,7 @@ struct LinearRows {
   Eigen::Index rows() const { return rhs.size(); }
 };
 
-/// first_x_failure per r_i, shared by the tables whose X_i rows are the same: every target of
-/// one tube (and one `from` mode) with the same reference dimension mj. Thread-safe.
+/// first_x_failure per r_i for one set of X_i rows (a cache: logically const). Thread-safe.
 class XFailureCache {
  public:
   std::optional<std::size_t> find(const double* ri, Eigen::Index mi) const {
@@ -45,14 +44,22 @@ class XFailureCache {
     if (it == known_.end()) return std::nullopt;
     return it->second;
   }
-  void insert(const double* ri, Eigen::Index mi, std::size_t segment) {
+  void insert(const double* ri, Eigen::Index mi, std::size_t segment) const {
     std::lock_guard<std::mutex> lock(mutex_);
     known_.emplace(std::vector<double>(ri, ri + mi), segment);
   }
 
  private:
   mutable std::mutex mutex_;
-  std::map<std::vector<double>, std::size_t> known_;
+  mutable std::map<std::vector<double>, std::size_t> known_;
+};
+
+/// A table's X_i rows (segment k: rows [k * n_x, (k+1) * n_x)) and where the tube leaves X_i
+/// for the r_i values met so far. They do not depend on the target: the tube's tables of the
+/// same `from` and mj share one (a split table, whose tube is its own, has its own).
+struct XRows {
+  LinearRows rows;
+  XFailureCache failures;
 };
 
 struct PairTable {
@@ -63,10 +70,9 @@ struct PairTable {
   Eigen::Index n_in = 0;
   LinearRows in;
   std::vector<char> time_ok;
-  // X_i on segment k: all rows [k * n_x, (k+1) * n_x) hold. Shared by the tube's tables of
-  // the same `from` and mj (the rows do not depend on the target).
+  // X_i on segment k: all rows [k * n_x, (k+1) * n_x) of x->rows hold.
   Eigen::Index n_x = 0;
-  std::shared_ptr<const LinearRows> x = std::make_shared<const LinearRows>();
+  std::shared_ptr<const XRows> x = std::make_shared<const XRows>();
   // Disjoint from the closure of S_j on segment k: some row [k * n_out, ...) holds.
   Eigen::Index n_out = 0;
   LinearRows out;
@@ -89,9 +95,6 @@ struct PairTable {
   // Built from the part of S_i outside S_j (outside_part); the rest entered at t = 0.
   bool split = false;
   std::string split_note;
-  // Shared with the tube's other tables of the same X_i rows (null: not shared, e.g. a split
-  // table, whose tube is its own).
-  std::shared_ptr<XFailureCache> x_failures;
 };
 
 /// A tube's sets along the coordinate axes, at every sample: what every target with
@@ -108,8 +111,7 @@ struct AxisSamples {
 struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
-  std::map<std::string, std::shared_ptr<XFailureCache>> x_failures;  // by fingerprint(from) | mj
-  std::map<std::string, std::shared_ptr<const LinearRows>> x_rows;     // the same key
+  std::map<std::string, std::shared_ptr<const XRows>> x_rows;  // by fingerprint(from) | mj
   // support_upper of the point sets (false) or segment sets (true) in a direction, at every
   // sample: targets of equal geometry (the 32-gons of equal balls) share their rows' supports.
   std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const std::vector<double>>> supports;

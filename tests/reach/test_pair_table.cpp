@@ -80,7 +80,7 @@ TEST_CASE("pair table: the shared axis path gives the general path's rows bit fo
       CHECK(general->n_out == axis->n_out);
       CHECK(general->time_ok == axis->time_ok);
       check_same(general->in, axis->in);
-      check_same(*general->x, *axis->x);
+      check_same(general->x->rows, axis->x->rows);
       check_same(general->out, axis->out);
     }
 }
