@@ -20,6 +20,7 @@ namespace {
 using detail::kInf;
 using detail::LinearRows;
 using detail::PairTable;
+using detail::SampledRows;
 
 // Upper bound of max over [lo, hi] of c·x + d·|x − o| (d >= 0, o finite), inside RoundUpward.
 double term_max(double c, double d, double lo, double hi, double o = 0.0) {
@@ -72,6 +73,30 @@ class BoxTerms {
     if (std::isnan(s)) return false;
     const double r = L.rhs(row);
     return L.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
+  }
+  /// Σ of row q's target terms (over r_j) but coordinate `skip` of (r_i, r_j) (constant over
+  /// the samples).
+  double target_part(const SampledRows& R, Eigen::Index q, Eigen::Index skip = -1) const {
+    const double* c = R.target_row(q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mj_; ++l)
+      if (mi_ + l != skip) v += term(c[l], c[mj_ + l], mi_ + l);
+    return v;
+  }
+  /// Σ of row q's tube terms at sample s (over r_i) but coordinate `skip`, and its constant.
+  double tube_part(const SampledRows& R, std::size_t s, Eigen::Index q, Eigen::Index skip = -1) const {
+    const double* c = R.tube(s, q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mi_; ++l)
+      if (l != skip) v += term(c[l], c[mi_ + l], l);
+    return v + c[2 * mi_];
+  }
+  /// Row q at sample s, given its target_part.
+  bool holds(const SampledRows& R, std::size_t s, Eigen::Index q, double target) const {
+    const double v = tube_part(R, s, q) + target;
+    if (std::isnan(v)) return false;
+    const double b = R.b(q);
+    return R.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
   }
   /// Σ of the row's terms over every coordinate of (r_i, r_j) but `skip`, in the same order.
   double sum_except(const LinearRows& L, Eigen::Index row, Eigen::Index skip) const {
@@ -127,6 +152,8 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     }
   }
   Eigen::Index first_in = 0;
+  std::vector<double> in_target(static_cast<std::size_t>(t.n_in));
+  for (Eigen::Index q = 0; q < t.n_in; ++q) in_target[static_cast<std::size_t>(q)] = bt.target_part(t.in, q);
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
@@ -148,10 +175,10 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     if (xfail) break;
     if (!t.time_ok[s]) continue;
     // The entry row that failed last first (as in scan_point; the order does not matter).
-    const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
-    bool all = t.n_in == 0 || bt.holds(t.in, base + first_in);
+    auto in_holds = [&](Eigen::Index q) { return bt.holds(t.in, s, q, in_target[static_cast<std::size_t>(q)]); };
+    bool all = t.n_in == 0 || in_holds(first_in);
     for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !bt.holds(t.in, base + q)) {
+      if (q != first_in && !in_holds(q)) {
         all = false;
         first_in = q;
       }
@@ -163,10 +190,12 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
   }
   if (bs.entered) {
     bs.first_possible = bs.entry_sample;
+    std::vector<double> out_target(static_cast<std::size_t>(t.n_out));
+    for (Eigen::Index q = 0; q < t.n_out; ++q) out_target[static_cast<std::size_t>(q)] = bt.target_part(t.out, q);
     for (std::size_t seg = 0; seg < bs.entry_sample; ++seg) {
       bool disjoint = false;
       for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q)
-        disjoint = bt.holds(t.out, static_cast<Eigen::Index>(seg) * t.n_out + q);
+        disjoint = bt.holds(t.out, seg, q, out_target[static_cast<std::size_t>(q)]);
       if (!disjoint) {
         bs.first_possible = seg;
         break;
@@ -215,6 +244,20 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     if (!(term_max(cl, dl, fixed, fixed, ol) <= R)) return -kInf;
     return upper ? row_threshold_up(cl, dl, ol, cur, R) : row_threshold_up(-cl, dl, -ol, -cur, R);
   };
+  // The same for entry row q at sample s; its target terms but l's are the same at every sample.
+  std::vector<double> target_rest(static_cast<std::size_t>(t.n_in));
+  for (Eigen::Index q = 0; q < t.n_in; ++q) target_rest[static_cast<std::size_t>(q)] = bt.target_part(t.in, q, l);
+  auto in_threshold = [&](std::size_t s, Eigen::Index q) {
+    const SampledRows& R = t.in;
+    const double* c = on_i ? R.tube(s, q) : R.target_row(q);
+    const double rest = bt.tube_part(R, s, q, on_i ? ci : -1) + target_rest[static_cast<std::size_t>(q)];
+    const double cl = c[ci];
+    const double dl = on_i ? c[mi + ci] : c[mj + ci];
+    const double ol = on_i ? R.ri_origin(ci) : 0.0;
+    const double Rv = R.b(q) - rest;
+    if (!(term_max(cl, dl, fixed, fixed, ol) <= Rv)) return -kInf;
+    return upper ? row_threshold_up(cl, dl, ol, cur, Rv) : row_threshold_up(-cl, dl, -ol, -cur, Rv);
+  };
   const std::size_t K = t.samples;
   double best = -kInf;      // outward coordinates
   double x_prefix = kInf;   // min threshold over the X_i rows of segments [0, checked_x)
@@ -232,7 +275,7 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     if (!t.time_ok[s]) continue;
     double e = kInf;
     for (Eigen::Index q = 0; q < t.n_in && e > best; ++q)
-      e = std::min(e, threshold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q));
+      e = std::min(e, in_threshold(s, q));
     best = std::max(best, std::min(e, x_prefix));
   }
   return upper ? best : -best;
@@ -259,6 +302,23 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     for (Eigen::Index l = 0; l < mj; ++l) s += term_min(c[2 * mi + l], c[2 * mi + mj + l], b.lo_j(l), b.hi_j(l), 0.0);
     return !(s > L.rhs(row));  // NaN: may hold
   };
+  // Entry rows: the tube terms at the sample, and the target terms (the same at every sample).
+  std::vector<double> target_min(static_cast<std::size_t>(t.n_in));
+  for (Eigen::Index q = 0; q < t.n_in; ++q) {
+    const double* c = t.in.target_row(q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < t.mj; ++l) v += term_min(c[l], c[t.mj + l], b.lo_j(l), b.hi_j(l), 0.0);
+    target_min[static_cast<std::size_t>(q)] = v;
+  }
+  auto in_may_hold = [&](std::size_t s, Eigen::Index q) {
+    const double* c = t.in.tube(s, q);
+    const Eigen::Index mi = t.mi;
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mi; ++l) v += term_min(c[l], c[mi + l], b.lo_i(l), b.hi_i(l), t.in.ri_origin(l));
+    v += c[2 * mi];
+    v += target_min[static_cast<std::size_t>(q)];
+    return !(v > t.in.b(q));  // NaN: may hold
+  };
   const std::size_t K = t.samples;
   std::size_t checked_x = 0;
   for (std::size_t s = 0; s < K; ++s) {
@@ -270,7 +330,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
         if (!row_may_hold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
     if (!t.time_ok[s]) continue;
     bool all = true;
-    for (Eigen::Index q = 0; q < t.n_in && all; ++q) all = row_may_hold(t.in, static_cast<Eigen::Index>(s) * t.n_in + q);
+    for (Eigen::Index q = 0; q < t.n_in && all; ++q) all = in_may_hold(s, q);
     if (all) return true;
   }
   return false;

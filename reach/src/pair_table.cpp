@@ -147,28 +147,190 @@ struct RowBuilder {
   }
 };
 
-// support_upper of the tube's point sets (segments = false) or segment sets (true) in
-// direction a at every sample, from the tube's cache (computed on first use; thread-safe: two
-// threads may both compute it, the values are the same).
-std::shared_ptr<const std::vector<double>> sample_supports(const ModeTube& tube, const AxisSamples& shared,
-                                                           bool segments, const Eigen::VectorXd& a) {
+// α = M.midᵀ a (round to nearest), d = |M.rad|ᵀ|a| + γ |M.mid|ᵀ|a| (upward: it covers α's
+// rounding), for a general direction a.
+void lin_terms(const MatrixEnclosure& M, const Eigen::VectorXd& a, double* alpha, double* d) {
+  const Eigen::Index mi = M.mid.cols();
+  for (Eigen::Index j = 0; j < mi; ++j) alpha[j] = M.mid.col(j).dot(a);
+  RoundUpward up;
+  const double g = gamma_n(a.size() + 1);
+  for (Eigen::Index j = 0; j < mi; ++j) {
+    double t1 = 0.0, t2 = 0.0;
+    for (Eigen::Index i = 0; i < M.mid.rows(); ++i) {
+      t1 += std::abs(M.rad(i, j)) * std::abs(a(i));
+      t2 += std::abs(M.mid(i, j)) * std::abs(a(i));
+    }
+    d[j] = t1 + t2 * g;
+  }
+}
+
+// One sample of a direction's rows (see DirectionRows): [α | d | κ] from the map M of r_i − r0
+// and an upper bound `sup` of a·x over the set at r = r0: a·x ≤ sup + α·(r_i − r0) + d·|r_i − r0|,
+// and κ = upper(sup − α·r0) moves the origin into the constant.
+void finish_sample(double* out, Eigen::Index mi, double sup, const Eigen::VectorXd& r0) {
+  RoundUpward up;
+  double k = sup;
+  for (Eigen::Index l = 0; l < r0.size(); ++l) k += (-out[l]) * r0(l);
+  out[2 * mi] = k;
+}
+
+// The direction rows of a in the tube's shared samples (ax): the axis supports and maps for
+// axis directions (λ e_m), the supports of the sets and the maps otherwise.
+std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const AxisSamples& ax, bool segments,
+                                                   const Eigen::VectorXd& a, Eigen::Index mi) {
+  auto D = std::make_shared<DirectionRows>();
+  D->mi = mi;
+  const std::vector<MatrixEnclosure>& maps = segments ? ax.seg_map : ax.point_map;
+  const std::size_t count = maps.size();
+  D->coef.resize(count * static_cast<std::size_t>(D->stride()));
+  const AxisRow w = axis_row(a);
+  const double g = gamma_n(tube.k + 1);
+  for (std::size_t s = 0; s < count; ++s) {
+    double* c = D->coef.data() + static_cast<Eigen::Index>(s) * D->stride();
+    const MatrixEnclosure& M = maps[s];
+    double sup;
+    if (w.axis) {
+      // α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d, as for
+      // lin_terms (the same numbers: a test compares both).
+      RoundUpward up;
+      const double al = std::abs(w.lambda);
+      for (Eigen::Index l = 0; l < mi; ++l) {
+        c[l] = M.mid(w.m, l) * w.lambda;
+        c[mi + l] = std::abs(M.rad(w.m, l)) * al + (std::abs(M.mid(w.m, l)) * al) * g;
+      }
+      sup = segments ? axis_support(ax.seg_hi, ax.seg_lo, s, w) : axis_support(ax.point_hi, ax.point_lo, s, w);
+    } else {
+      lin_terms(M, a, c, c + mi);
+      sup = support_upper(segments ? ax.seg_sets[s] : ax.point_sets[s], a);
+    }
+    finish_sample(c, mi, sup, tube.reference_origin);
+  }
+  return D;
+}
+
+// The direction rows of a, from the tube's cache (computed on first use; thread-safe: two
+// threads may both compute them, the values are the same).
+std::shared_ptr<const DirectionRows> cached_direction_rows(const ModeTube& tube, const AxisSamples& ax, bool segments,
+                                                           const Eigen::VectorXd& a, Eigen::Index mi) {
   auto key = std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size()));
   {
     std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    auto it = tube.cache->supports.find(key);
-    if (it != tube.cache->supports.end()) return it->second;
+    auto it = tube.cache->directions.find(key);
+    if (it != tube.cache->directions.end()) return it->second;
   }
-  const std::vector<Zonotope>& sets = segments ? shared.seg_sets : shared.point_sets;
-  auto sup = std::make_shared<std::vector<double>>(sets.size());
-  for (std::size_t s = 0; s < sets.size(); ++s) (*sup)[s] = support_upper(sets[s], a);
+  std::shared_ptr<const DirectionRows> D = direction_rows_from(tube, ax, segments, a, mi);
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  return tube.cache->supports.emplace(std::move(key), std::move(sup)).first->second;
+  return tube.cache->directions.emplace(std::move(key), std::move(D)).first->second;
+}
+
+// The direction rows of several directions in one pass over the samples, from the sets
+// rebuilt per sample (not stored) and the maps of `maps` when given (a tube that differs from
+// this one only in its initial set has the same maps), rebuilt otherwise. This is the general
+// path that a test compares with the shared samples, and the path of a split table, whose tube
+// serves one table only.
+std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const ModeTube& tube, const AxisSamples* maps,
+                                                                          bool segments,
+                                                                          const std::vector<Eigen::VectorXd>& dirs,
+                                                                          Eigen::Index mi) {
+  const std::size_t K = tube.size();
+  const std::size_t count = segments ? (K == 0 ? 0 : K - 1) : K;
+  std::vector<std::shared_ptr<DirectionRows>> out;
+  for (std::size_t q = 0; q < dirs.size(); ++q) {
+    out.push_back(std::make_shared<DirectionRows>());
+    out.back()->mi = mi;
+    out.back()->coef.resize(count * static_cast<std::size_t>(2 * mi + 1));
+  }
+  std::optional<MatrixEnclosure> Mloc;
+  for (std::size_t s = 0; s < count && !dirs.empty(); ++s) {
+    const Zonotope Z = segments ? tube.segment_set(s) : tube.point_set(s);
+    if (!maps) Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
+    const MatrixEnclosure& M = maps ? (segments ? maps->seg_map[s] : maps->point_map[s]) : *Mloc;
+    for (std::size_t q = 0; q < dirs.size(); ++q) {
+      double* c = out[q]->coef.data() + static_cast<Eigen::Index>(s) * (2 * mi + 1);
+      lin_terms(M, dirs[q], c, c + mi);
+      finish_sample(c, mi, support_upper(Z, dirs[q]), tube.reference_origin);
+    }
+  }
+  return {out.begin(), out.end()};
+}
+
+// Where a table's direction rows come from: the tube's shared samples and its cache (shared),
+// or one pass over the samples per kind (streamed; `maps` as for streamed_direction_rows).
+struct DirectionSource {
+  const ModeTube& tube;
+  const AxisSamples* shared = nullptr;
+  const AxisSamples* maps = nullptr;
+  Eigen::Index mi = 0;
+  std::vector<std::shared_ptr<const DirectionRows>> operator()(bool segments, const std::vector<Eigen::VectorXd>& dirs) const {
+    if (!shared) return streamed_direction_rows(tube, maps, segments, dirs, mi);
+    std::vector<std::shared_ptr<const DirectionRows>> out;
+    for (const auto& a : dirs) out.push_back(cached_direction_rows(tube, *shared, segments, a, mi));
+    return out;
+  }
+};
+
+// lower(b − |b|·margin): the bound a row is tested against (the margin covers the rounding of
+// the set descriptions, as before).
+double row_bound(double b) {
+  RoundUpward up;
+  return -((-b) + std::abs(b) * kUnitMargin());
+}
+
+// The target side of `rows` (a·x + ar·r_j <= b each; negate: the rows (−a)·x + (−ar)·r_j < −b,
+// the "disjoint" side of outer rows), and in `dirs` the directions whose rows they read.
+SampledRows target_side(const std::vector<Row>& rows, bool negate, Eigen::Index mi, Eigen::Index mj,
+                        const Eigen::VectorXd& origin, std::vector<Eigen::VectorXd>& dirs) {
+  SampledRows R;
+  R.mi = mi;
+  R.mj = mj;
+  R.ri_origin = origin.size() ? origin : Eigen::VectorXd::Zero(mi);
+  const auto n = static_cast<Eigen::Index>(rows.size());
+  R.target.setZero(n, 2 * mj);
+  R.b.resize(n);
+  for (Eigen::Index q = 0; q < n; ++q) {
+    const Row& r = rows[static_cast<std::size_t>(q)];
+    dirs.push_back(negate ? (-r.a).eval() : r.a);
+    if (mj > 0 && r.ar.size()) {
+      RoundUpward up;
+      for (Eigen::Index l = 0; l < mj; ++l) {
+        R.target(q, l) = negate ? -r.ar(l) : r.ar(l);
+        R.target(q, mj + l) = std::abs(r.ar(l)) * gamma_n(8);
+      }
+    }
+    R.b(q) = row_bound(negate ? -r.b : r.b);
+    R.strict.push_back(negate || r.strict ? 1 : 0);
+  }
+  return R;
+}
+
+// The X_i rows as LinearRows (zero r_j columns): α·r_i + d·|r_i − r0| <= lower(b' − κ) per
+// segment, from the same direction rows.
+LinearRows x_rows_of(const SampledRows& X, std::size_t segments) {
+  LinearRows L;
+  L.mi = X.mi;
+  L.mj = X.mj;
+  L.ri_origin = X.ri_origin;
+  const Eigen::Index n = X.rows(), mi = X.mi;
+  L.coef.setZero(static_cast<Eigen::Index>(segments) * n, 2 * X.mi + 2 * X.mj);
+  L.rhs.resize(L.coef.rows());
+  L.strict.reserve(static_cast<std::size_t>(L.coef.rows()));
+  RoundUpward up;
+  for (std::size_t s = 0; s < segments; ++s)
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const Eigen::Index row = static_cast<Eigen::Index>(s) * n + q;
+      const double* c = X.tube(s, q);
+      for (Eigen::Index l = 0; l < 2 * mi; ++l) L.coef(row, l) = c[l];
+      L.rhs(row) = -(c[2 * mi] - X.b(q));
+      L.strict.push_back(X.strict[static_cast<std::size_t>(q)]);
+    }
+  return L;
 }
 
 // known_x: the X_i rows of this tube and `from`, from an earlier table (they do not depend on
 // the target); null: they are built here.
+// maps: the shared samples of a tube with the same maps (the base tube of a split table).
 std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis,
-                                 std::shared_ptr<const XRows> known_x = nullptr) {
+                                 std::shared_ptr<const XRows> known_x = nullptr, const AxisSamples* maps = nullptr) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
@@ -255,140 +417,35 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     T->eq_out = eqo.finish();
   }
   const std::size_t K = tube.size();
-  RowBuilder in(mi, mj), xs(mi, mj), outs(mi, mj);
-  const Eigen::VectorXd zi = Eigen::VectorXd::Zero(mi), zj = Eigen::VectorXd::Zero(mj);
   T->n_in = static_cast<Eigen::Index>(tr.inner.size());
   T->n_x = static_cast<Eigen::Index>(xr.inner.size());
   T->n_out = static_cast<Eigen::Index>(tr.outer.size());
   T->time_ok.assign(K, 1);
-  in.reserve(static_cast<Eigen::Index>(K) * T->n_in);
-  const std::size_t x_rows = known_x ? 0 : xr.inner.size();  // X_i rows to build
-  xs.reserve(static_cast<Eigen::Index>(K) * static_cast<Eigen::Index>(x_rows));
-  outs.reserve(static_cast<Eigen::Index>(K) * T->n_out);
-  // α = M.midᵀ a (round to nearest), d_i = |M.rad|ᵀ|a| + γ |M.mid|ᵀ|a| (upward), into the
-  // caller's vectors: the numbers of abs_t_mul, without its temporaries.
-  Eigen::VectorXd t1_buf(mi), t2_buf(mi);
-  auto lin_terms = [&](const MatrixEnclosure& M, const Eigen::VectorXd& a, Eigen::VectorXd& alpha, Eigen::VectorXd& di) {
-    alpha.resize(M.mid.cols());
-    alpha.noalias() = M.mid.transpose() * a;
-    RoundUpward up;
-    t1_buf.setZero(M.mid.cols());
-    t2_buf.setZero(M.mid.cols());
-    for (Eigen::Index j = 0; j < M.mid.cols(); ++j)
-      for (Eigen::Index i = 0; i < M.mid.rows(); ++i) {
-        t1_buf(j) += std::abs(M.rad(i, j)) * std::abs(a(i));
-        t2_buf(j) += std::abs(M.mid(i, j)) * std::abs(a(i));
-      }
-    di.resize(M.mid.cols());
-    di = t1_buf + t2_buf * gamma_n(a.size() + 1);
-  };
-  auto dj_of = [&](const Eigen::VectorXd& ar) -> Eigen::VectorXd {
-    if (mj == 0 || ar.size() == 0) return zj;
-    RoundUpward up;
-    return (ar.cwiseAbs() * gamma_n(8)).eval();
-  };
-  // Per row, what does not change with the sample.
-  std::vector<Eigen::VectorXd> in_dj, out_dj, out_neg_a, out_neg_ar;
-  for (const auto& r : tr.inner) in_dj.push_back(dj_of(r.ar));
-  for (const auto& r : tr.outer) {
-    out_dj.push_back(dj_of(r.ar));
-    out_neg_a.push_back(-r.a);
-    out_neg_ar.push_back(mj > 0 ? (-r.ar).eval() : zj);
+  // The tube's shared samples, or (a split table's tube, or use_axis = false: a test's
+  // reference for the shared path) the sets streamed once per kind.
+  const AxisSamples* ax = use_axis && !maps ? &axis_samples(tube) : nullptr;
+  const DirectionSource source{tube, ax, maps, mi};
+  std::vector<Eigen::VectorXd> in_dirs, seg_dirs;
+  T->in = target_side(tr.inner, false, mi, mj, tube.reference_origin, in_dirs);
+  T->in.dirs = source(false, in_dirs);
+  T->out = target_side(tr.outer, true, mi, mj, tube.reference_origin, seg_dirs);
+  std::optional<SampledRows> X;
+  if (!known_x) X = target_side(xr.inner, false, mi, mj, tube.reference_origin, seg_dirs);
+  auto seg = source(true, seg_dirs);  // the rows of out, then those of X
+  T->out.dirs.assign(seg.begin(), seg.begin() + T->n_out);
+  if (known_x) {
+    T->x = std::move(known_x);
+  } else {
+    X->dirs.assign(seg.begin() + T->n_out, seg.end());
+    auto x = std::make_shared<XRows>();
+    x->rows = x_rows_of(*X, K == 0 ? 0 : K - 1);
+    T->x = std::move(x);
   }
-  Eigen::VectorXd nalpha(mi);
-  // The maps act on r − r0: c·(r − r0) + di·|r − r0| ≤ R is stored as c·r + di·|r − r0| ≤ R + c·r0
-  // (the |·| term is evaluated about the origin, see LinearRows).
-  const Eigen::VectorXd& r0 = tube.reference_origin;
-  auto at_origin = [&](double rhs, const Eigen::VectorXd& c) {
-    if (r0.size() == 0) return rhs;
-    RoundUpward up;
-    double u = 0.0;
-    for (Eigen::Index l = 0; l < r0.size(); ++l) u += (-c(l)) * r0(l);
-    return -(u - rhs);
-  };
-  // Targets and constraints made of axis-aligned rows (and no per-time balls) read the tube's
-  // shared AxisSamples instead of building Z(t_k), M(t_k) and the segment sets again.
-  std::vector<AxisRow> in_axis, x_axis, out_axis;
-  bool all_axis = use_axis && tr.balls.empty();
-  for (const auto& r : tr.inner) all_axis = all_axis && (in_axis.emplace_back(axis_row(r.a))).axis;
-  for (const auto& r : xr.inner) all_axis = all_axis && (x_axis.emplace_back(axis_row(r.a))).axis;
-  for (const auto& r : tr.outer) all_axis = all_axis && (out_axis.emplace_back(axis_row((-r.a).eval()))).axis;
-  const AxisSamples* ax = all_axis ? &axis_samples(tube) : nullptr;
-  Eigen::VectorXd alpha, di;
-  if (ax) {
-    // The same rows as the general loop below, from the shared AxisSamples and under one
-    // rounding guard (a guard per row cost more than the rows). Every term is rounded upward as
-    // there; α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d_i.
-    RoundUpward up;
-    const double g = gamma_n(tube.k + 1);
-    alpha.resize(mi);
-    di.resize(mi);
-    Eigen::VectorXd beta(mj), dj(mj);
-    // upper(λ e_m·x) <= b  as a row in (r_i, r_j): α r_i + d_i |r_i − r0| + β r_j + d_j |r_j| <= rhs
-    auto add_row = [&](RowBuilder& rb, const MatrixEnclosure& M, const AxisRow& w, double sup, const Row& r, double sign,
-                       bool strict) {
-      const double al = std::abs(w.lambda);
-      for (Eigen::Index l = 0; l < mi; ++l) {
-        alpha(l) = sign * (M.mid(w.m, l) * w.lambda);
-        di(l) = std::abs(M.rad(w.m, l)) * al + (std::abs(M.mid(w.m, l)) * al) * g;
-      }
-      for (Eigen::Index l = 0; l < mj; ++l) {
-        beta(l) = r.ar.size() ? sign * r.ar(l) : 0.0;
-        dj(l) = r.ar.size() ? std::abs(r.ar(l)) * gamma_n(8) : 0.0;
-      }
-      // sign = +1: sup − b; sign = −1 (outer rows): b − low with low = −sup
-      const double rhs = sign > 0 ? -((sup - r.b) + std::abs(r.b) * kUnitMargin())
-                                  : -((r.b + sup) + std::abs(r.b) * kUnitMargin());
-      double u = 0.0;  // the maps act on r_i − r0 (see at_origin)
-      for (Eigen::Index l = 0; l < r0.size(); ++l) u += (-alpha(l)) * r0(l);
-      rb.add(alpha, di, beta, dj, r0.size() ? -(u - rhs) : rhs, strict);
-    };
-    for (std::size_t s = 0; s < K; ++s) {
-      const MatrixEnclosure& M = ax->point_map[s];
-      for (std::size_t q = 0; q < tr.inner.size(); ++q)
-        add_row(in, M, in_axis[q], axis_support(ax->point_hi, ax->point_lo, s, in_axis[q]), tr.inner[q], 1.0,
-                tr.inner[q].strict);
-      if (s + 1 == K) continue;
-      const MatrixEnclosure& Ms = ax->seg_map[s];
-      for (std::size_t q = 0; q < x_rows; ++q)
-        add_row(xs, Ms, x_axis[q], axis_support(ax->seg_hi, ax->seg_lo, s, x_axis[q]), xr.inner[q], 1.0,
-                xr.inner[q].strict);
-      for (std::size_t q = 0; q < tr.outer.size(); ++q) {
-        const AxisRow w{true, out_axis[q].m, -out_axis[q].lambda};  // the row's own a = λ e_m
-        add_row(outs, Ms, w, axis_support(ax->seg_hi, ax->seg_lo, s, out_axis[q]), tr.outer[q], -1.0, true);
-      }
-    }
-  }
-  // Other rows (polygons of balls, per-time balls): the same sets, from the shared samples when
-  // use_axis (the same values as rebuilding them), rebuilt otherwise.
-  const AxisSamples* shared = !ax && use_axis ? &axis_samples(tube) : nullptr;
-  std::optional<Zonotope> Zloc, Zsloc;
-  std::optional<MatrixEnclosure> Mloc, Msloc;
-  // With the shared samples, each row's supports over all samples come from the tube's cache.
-  std::vector<std::shared_ptr<const std::vector<double>>> in_sup, x_sup, out_sup;
-  if (shared) {
-    for (const auto& r : tr.inner) in_sup.push_back(sample_supports(tube, *shared, false, r.a));
-    for (std::size_t q = 0; q < x_rows; ++q) x_sup.push_back(sample_supports(tube, *shared, true, xr.inner[q].a));
-    for (std::size_t q = 0; q < tr.outer.size(); ++q) out_sup.push_back(sample_supports(tube, *shared, true, out_neg_a[q]));
-  }
-  for (std::size_t s = 0; s < K && !ax; ++s) {
-    if (!shared) {
-      Zloc = tube.point_set(s);
-      Mloc = tube.point_map(s);
-    }
-    const Zonotope* Z = shared ? &shared->point_sets[s] : &*Zloc;
-    const MatrixEnclosure& M = shared ? shared->point_map[s] : *Mloc;
-    for (std::size_t q = 0; q < tr.inner.size(); ++q) {
-      const auto& r = tr.inner[q];
-      const double sup = shared ? (*in_sup[q])[s] : support_upper(*Z, r.a);
-      lin_terms(M, r.a, alpha, di);
-      double rhs;
-      {
-        RoundUpward up;
-        rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
-      }
-      in.add(alpha, di, r.ar, in_dj[q], at_origin(rhs, alpha), r.strict);
-    }
+  // Balls that do not move with r: a sufficient test per time on the point sets.
+  for (std::size_t s = 0; s < K && !tr.balls.empty(); ++s) {
+    std::optional<Zonotope> Zloc;
+    if (!ax) Zloc = tube.point_set(s);
+    const Zonotope* Z = ax ? &ax->point_sets[s] : &*Zloc;
     for (const auto& b : tr.balls) {
       const auto d = static_cast<Eigen::Index>(b.pos.size());
       Eigen::VectorXd c(d);
@@ -423,48 +480,7 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
       const double bound = std::min(tri, corner);
       if (!(b.strict ? bound < b.radius : bound <= b.radius)) T->time_ok[s] = 0;
     }
-    if (s + 1 < K) {
-      if (!shared) {
-        Zsloc = tube.segment_set(s);
-        Msloc = tube.segment_map(s);
-      }
-      const Zonotope* Zs = shared ? &shared->seg_sets[s] : &*Zsloc;
-      const MatrixEnclosure& Ms = shared ? shared->seg_map[s] : *Msloc;
-      for (std::size_t q = 0; q < x_rows; ++q) {
-        const auto& r = xr.inner[q];
-        const double sup = shared ? (*x_sup[q])[s] : support_upper(*Zs, r.a);
-        lin_terms(Ms, r.a, alpha, di);
-        double rhs;
-        {
-          RoundUpward up;
-          rhs = -((sup - r.b) + std::abs(r.b) * kUnitMargin());
-        }
-        xs.add(alpha, di, zj, zj, at_origin(rhs, alpha), r.strict);
-      }
-      for (std::size_t q = 0; q < tr.outer.size(); ++q) {
-        const auto& r = tr.outer[q];
-        // a lower bound of min over Zs of a·x
-        const double low = -(shared ? (*out_sup[q])[s] : support_upper(*Zs, out_neg_a[q]));
-        lin_terms(Ms, r.a, alpha, di);
-        double rhs;
-        {
-          RoundUpward up;
-          rhs = -((r.b - low) + std::abs(r.b) * kUnitMargin());
-        }
-        nalpha = -alpha;
-        outs.add(nalpha, di, out_neg_ar[q], out_dj[q], at_origin(rhs, nalpha), true);
-      }
-    }
   }
-  T->in = in.finish(tube.reference_origin);
-  if (known_x) {
-    T->x = std::move(known_x);
-  } else {
-    auto x = std::make_shared<XRows>();
-    x->rows = xs.finish(tube.reference_origin);
-    T->x = std::move(x);
-  }
-  T->out = outs.finish(tube.reference_origin);
   return T;
 }
 
@@ -494,7 +510,7 @@ class PointTerms {
       fp_ = heap_.data();
     }
     // (in and x share ri_origin: build finishes both with the tube's reference origin)
-    const double* o = t.in.ri_origin.size() ? t.in.ri_origin.data() : nullptr;
+    const double* o = t.in.ri_origin.size() ? t.in.ri_origin.data() : nullptr;  // (= x's origin)
     for (Eigen::Index l = 0; l < mi_; ++l) {
       const double ol = o ? o[l] : 0.0;
       fp_[l] = ri[l];
@@ -513,6 +529,23 @@ class PointTerms {
     const double r = rows.rhs(row);
     return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
   }
+  /// Σ over r_j of row q's target terms (constant over the samples), upward.
+  double target_part(const SampledRows& R, Eigen::Index q) const {
+    const double* c = R.target_row(q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mj_; ++l) v += c[l] * fp_[2 * mi_ + l] + c[mj_ + l] * fp_[2 * mi_ + mj_ + l];
+    return v;
+  }
+  /// Row q at sample s, given its target_part.
+  bool holds(const SampledRows& R, std::size_t s, Eigen::Index q, double target) const {
+    const double* c = R.tube(s, q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mi_; ++l) v += c[l] * fp_[l] + c[mi_ + l] * fp_[mi_ + l];
+    v += c[2 * mi_];
+    v += target;
+    const double b = R.b(q);
+    return R.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
+  }
   bool x_ok(const PairTable& t, std::size_t seg) const {
     for (Eigen::Index q = 0; q < t.n_x; ++q)
       if (!holds(t.x->rows, static_cast<Eigen::Index>(seg) * t.n_x + q)) return false;
@@ -527,6 +560,40 @@ class PointTerms {
   double* fp_;
 };
 }  // namespace
+
+namespace {
+// The target parts of every row of R at one point (a few dozen: on the stack).
+class RowParts {
+ public:
+  RowParts(const PointTerms& pt, const SampledRows& R) {
+    const auto n = static_cast<std::size_t>(R.rows());
+    p_ = n <= kStack ? stack_ : (heap_.resize(n), heap_.data());
+    for (std::size_t q = 0; q < n; ++q) p_[q] = pt.target_part(R, static_cast<Eigen::Index>(q));
+  }
+  double operator[](Eigen::Index q) const { return p_[q]; }
+
+ private:
+  static constexpr std::size_t kStack = 96;
+  double stack_[kStack];
+  std::vector<double> heap_;
+  double* p_;
+};
+}  // namespace
+
+bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const double* ri, const double* rj) {
+  const double* c = rows.tube(s, q);
+  const Eigen::Index mi = rows.mi, mj = rows.mj;
+  const double* o = rows.ri_origin.data();
+  double v = 0.0;
+  for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * ri[l] + c[mi + l] * std::max(ri[l] - o[l], o[l] - ri[l]);
+  v += c[2 * mi];
+  const double* tr = rows.target_row(q);
+  double w = 0.0;
+  for (Eigen::Index l = 0; l < mj; ++l) w += tr[l] * rj[l] + tr[mj + l] * std::abs(rj[l]);
+  v += w;
+  const double b = rows.b(q);
+  return rows.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
+}
 
 std::size_t first_x_failure(const PairTable& t, const double* ri) {
   // The X_i rows have zero r_j coefficients (build writes zeros there), so r_j = 0 gives the
@@ -547,6 +614,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   // and the verdict (all rows hold) does not depend on the order.
   Eigen::Index first_in = 0;
   std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
+  const RowParts in_target(pt, t.in);
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) {
       ps.horizon_reached = true;
@@ -579,10 +647,9 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       }
     }
     if (!t.time_ok[s]) continue;
-    const Eigen::Index base = static_cast<Eigen::Index>(s) * t.n_in;
-    bool all = t.n_in == 0 || pt.holds(t.in, base + first_in);
+    bool all = t.n_in == 0 || pt.holds(t.in, s, first_in, in_target[first_in]);
     for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !pt.holds(t.in, base + q)) {
+      if (q != first_in && !pt.holds(t.in, s, q, in_target[q])) {
         all = false;
         first_in = q;
       }
@@ -597,10 +664,10 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   // First segment not proven disjoint from the closure of S_j.
   const std::size_t last = ps.entered ? ps.entry_sample : K - 1;
   ps.first_possible = last;
+  const RowParts out_target(pt, t.out);
   for (std::size_t seg = 0; seg + 1 < K && seg < last; ++seg) {
     bool disjoint = false;
-    const Eigen::Index base = static_cast<Eigen::Index>(seg) * t.n_out;
-    for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q) disjoint = row_holds(t.out, base + q, ri, rj);
+    for (Eigen::Index q = 0; q < t.n_out && !disjoint; ++q) disjoint = pt.holds(t.out, seg, q, out_target[q]);
     if (!disjoint) {
       ps.first_possible = seg;
       break;
@@ -695,7 +762,8 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   std::string note;
   if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
                                to.references.upper(), note)) {
-    table = build(from, to, with_initial_base(tube, from, *rest), true);
+    // Its tube differs from this one in the initial set only: the same maps.
+    table = build(from, to, with_initial_base(tube, from, *rest), true, nullptr, &axis_samples(tube));
     table->split = true;
     table->split_note = std::move(note);
   } else {

@@ -35,6 +35,37 @@ struct LinearRows {
   Eigen::Index rows() const { return rhs.size(); }
 };
 
+/// The tube's sets in one direction a, at every sample (its point sets Z(t_s), or its segment
+/// sets), as a bound affine in r_i plus an absolute term: for every x in the set at sample s,
+///   a·x  <=  α_s·r_i + d_s·|r_i − r0| + κ_s      (exact arithmetic; r0 = the tube's origin)
+/// with coef = [α_s (mi) | d_s (mi) | κ_s] per sample. It does not depend on any target: the
+/// rows of every target in direction a read it (built once per tube and direction).
+struct DirectionRows {
+  Eigen::Index mi = 0;
+  std::vector<double> coef;
+  Eigen::Index stride() const { return 2 * mi + 1; }
+  const double* at(std::size_t s) const { return coef.data() + static_cast<Eigen::Index>(s) * stride(); }
+};
+
+/// A block of conditions per sample, the same target rows at every sample s:
+///   row q at s holds when  upper( α·r_i + d·|r_i − r0| + κ  +  β_q·r_j + d_q·|r_j| ) <= b_q
+/// (< when strict), [α | d | κ] from the tube's direction rows of q at s (DirectionRows), and
+/// [β_q | d_q], b_q from the target (S_j's rows: its shift and bound), evaluated with upward
+/// rounding, so a row that holds in floating point holds in exact arithmetic. A table of a
+/// pair is then a list of references to the tube's direction rows and a few numbers per row,
+/// instead of K copies of every row.
+struct SampledRows {
+  Eigen::Index mi = 0, mj = 0;
+  Eigen::VectorXd ri_origin;                               ///< r0 (zeros when the tube has none)
+  std::vector<std::shared_ptr<const DirectionRows>> dirs;  ///< per row q
+  RowMatrix target;                                        ///< per row q: [β_q (mj) | d_q (mj)]
+  Eigen::VectorXd b;
+  std::vector<char> strict;
+  Eigen::Index rows() const { return b.size(); }
+  const double* tube(std::size_t s, Eigen::Index q) const { return dirs[static_cast<std::size_t>(q)]->at(s); }
+  const double* target_row(Eigen::Index q) const { return target.data() + q * target.cols(); }
+};
+
 /// first_x_failure per r_i for one set of X_i rows (a cache: logically const). Thread-safe.
 class XFailureCache {
  public:
@@ -66,16 +97,16 @@ struct PairTable {
   Eigen::Index mi = 0, mj = 0;
   std::size_t samples = 0;  // K + 1
   std::vector<double> times;
-  // Entry at sample k: all rows [k * n_in, (k+1) * n_in) hold and time_ok[k].
+  // Entry at sample k: all rows of `in` hold at k and time_ok[k].
   Eigen::Index n_in = 0;
-  LinearRows in;
+  SampledRows in;
   std::vector<char> time_ok;
   // X_i on segment k: all rows [k * n_x, (k+1) * n_x) of x->rows hold.
   Eigen::Index n_x = 0;
   std::shared_ptr<const XRows> x = std::make_shared<const XRows>();
-  // Disjoint from the closure of S_j on segment k: some row [k * n_out, ...) holds.
+  // Disjoint from the closure of S_j on segment k: some row of `out` holds at k.
   Eigen::Index n_out = 0;
-  LinearRows out;
+  SampledRows out;
   bool structural_fail = false;
   std::string structural_reason;
   bool unsupported = false;
@@ -112,9 +143,9 @@ struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
   std::map<std::string, std::shared_ptr<const XRows>> x_rows;  // by fingerprint(from) | mj
-  // support_upper of the point sets (false) or segment sets (true) in a direction, at every
-  // sample: targets of equal geometry (the 32-gons of equal balls) share their rows' supports.
-  std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const std::vector<double>>> supports;
+  // The direction rows of the point sets (false) or segment sets (true) in a direction: every
+  // target with a row in that direction (the faces of boxes, the 32-gons of equal balls) reads them.
+  std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const DirectionRows>> directions;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
 };
@@ -140,6 +171,8 @@ std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const Set
 
 /// Evaluates one row with upward rounding; r_i, r_j as raw pointers (sizes mi, mj).
 bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj);
+/// Row q of `rows` at sample s, the same way.
+bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const double* ri, const double* rj);
 
 /// The result of the fast per-point scan.
 struct PointScan {

@@ -56,6 +56,21 @@ void check_same(const reach::detail::LinearRows& a, const reach::detail::LinearR
   CHECK(a.ri_origin == b.ri_origin);
 }
 
+// The same target rows reading the same numbers of the tube (their direction rows may be
+// distinct objects: the general path does not share them).
+void check_same(const reach::detail::SampledRows& a, const reach::detail::SampledRows& b) {
+  REQUIRE(a.rows() == b.rows());
+  CHECK(a.target == b.target);
+  CHECK(a.b == b.b);
+  CHECK(a.strict == b.strict);
+  CHECK(a.ri_origin == b.ri_origin);
+  for (std::size_t q = 0; q < a.dirs.size(); ++q) {
+    CAPTURE(q);
+    CHECK(a.dirs[q]->mi == b.dirs[q]->mi);
+    CHECK(a.dirs[q]->coef == b.dirs[q]->coef);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("pair table: the shared axis path gives the general path's rows bit for bit") {
