@@ -31,10 +31,16 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   reach::PairOptions pair_options = options.pair;
   pair_options.keep_table = false;  // each pair once: do not keep N² tables in memory
   std::atomic<std::size_t> done{0};
+  // A tube (with the samples and rows its pairs cached in it) is dropped as soon as the last
+  // pair from its mode is done: the pairs of a mode run close together, so only a few tubes
+  // hold their caches at any time, instead of all N until the end.
+  std::vector<std::atomic<std::size_t>> left(n);
+  for (auto& c : left) c.store(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n * n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
       const std::size_t i = k / n, j = k % n;
       out.pairs[k] = reach::analyse_pair(library.modes[i], library.modes[j], tubes[i], pair_options);
+      if (left[i].fetch_sub(1) == 1) tubes[i] = reach::ModeTube{};
     }
     const std::size_t now = done.fetch_add(r.size()) + r.size();
     if (options.progress) options.progress(now, n * n);

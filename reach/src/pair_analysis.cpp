@@ -262,6 +262,7 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
   double best = -kInf;      // outward coordinates
   double x_prefix = kInf;   // min threshold over the X_i rows of segments [0, checked_x)
   std::size_t checked_x = 0;
+  Eigen::Index first_in = 0;
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
@@ -273,9 +274,14 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     }
     if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
     if (!t.time_ok[s]) continue;
-    double e = kInf;
+    // A sample whose entry rows cannot beat `best` changes nothing, whichever row shows it: the
+    // row that showed it at the last sample is tried first (it usually does again).
+    double e = t.n_in ? in_threshold(s, first_in) : kInf;
     for (Eigen::Index q = 0; q < t.n_in && e > best; ++q)
-      e = std::min(e, in_threshold(s, q));
+      if (q != first_in) {
+        e = std::min(e, in_threshold(s, q));
+        if (e <= best) first_in = q;
+      }
     best = std::max(best, std::min(e, x_prefix));
   }
   return upper ? best : -best;
@@ -484,14 +490,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
   if (may_enter) {
     Eigen::VectorXd p(dims);
-    // r_i takes N^mi values and each comes back for every r_j of the grid (the first mi digits
-    // of idx): where the tube leaves X_i depends on r_i alone, so it is found once per value.
     std::size_t ri_count = 1;
     for (Eigen::Index l = 0; l < mi; ++l) ri_count *= static_cast<std::size_t>(N);
-    constexpr std::size_t kNotYet = std::numeric_limits<std::size_t>::max();
-    std::vector<std::size_t> x_fail(ri_count, kNotYet);
-    detail::ScanOptions scan_options;
-    scan_options.first_possible = false;  // only `entered` is used here
+    const std::size_t rj_count = total / ri_count;
     RoundUpward up;
     // The N values of each coordinate, once (the same expression as per point before).
     Eigen::MatrixXd values(N, dims);
@@ -499,32 +500,44 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       for (int q = 0; q < N; ++q)
         values(q, l) = std::clamp(glo(l) + (ghi(l) - glo(l)) * static_cast<double>(q) / static_cast<double>(N - 1),
                                   glo(l), ghi(l));
-    for (std::size_t idx = 0; idx < total; ++idx) {
-      std::size_t rem = idx;
-      for (Eigen::Index l = 0; l < dims; ++l) {
-        p(l) = values(static_cast<Eigen::Index>(rem % static_cast<std::size_t>(N)), l);
-        rem /= static_cast<std::size_t>(N);
+    // Grid point idx has r_i in its first mi digits (base N) and r_j in the rest. The scan goes
+    // r_i by r_i: where the tube leaves X_i and the tube terms of the entry rows depend on r_i
+    // alone, so they are found once per r_i value and serve each of its r_j (EntryScanner, the
+    // same answers as scan_point). The consistent points are kept in grid order.
+    std::vector<std::pair<std::size_t, Eigen::VectorXd>> found;
+    detail::EntryScanner scanner(T);
+    for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
+      bool started = false;
+      for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
+        const std::size_t idx = ri_idx + ri_count * rj_idx;
+        std::size_t rem = idx;
+        for (Eigen::Index l = 0; l < dims; ++l) {
+          p(l) = values(static_cast<Eigen::Index>(rem % static_cast<std::size_t>(N)), l);
+          rem /= static_cast<std::size_t>(N);
+        }
+        // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
+        // (the table's precomputed rows of the equilibrium witness, evaluated upward).
+        if (T.eq_fast) {
+          bool inside = true, hopeless = false;
+          for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
+            inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
+          for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
+            hopeless = detail::row_holds(T.eq_out, q, p.data(), p.data() + mi);
+          if (hopeless) continue;
+        }
+        if (!started) {
+          // Other targets of this tube may have met this r_i already (their grids share values).
+          const auto known = T.x->failures.find(p.data(), mi);
+          const std::size_t xf = known ? *known : detail::first_x_failure(T, p.data());
+          if (!known) T.x->failures.insert(p.data(), mi, xf);
+          scanner.reset(p.data(), xf);
+          started = true;
+        }
+        if (scanner.entered(p.data() + mi, horizon)) found.emplace_back(idx, p);
       }
-      // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
-      // (the table's precomputed rows of the equilibrium witness, evaluated upward).
-      if (T.eq_fast) {
-        bool inside = true, hopeless = false;
-        for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
-          inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
-        for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
-          hopeless = detail::row_holds(T.eq_out, q, p.data(), p.data() + mi);
-        if (hopeless) continue;
-      }
-      std::size_t& xf = x_fail[idx % ri_count];
-      if (xf == kNotYet) {
-        // Other targets of this tube may have met this r_i already (their grids share values).
-        const auto known = T.x->failures.find(p.data(), mi);
-        xf = known ? *known : detail::first_x_failure(T, p.data());
-        if (!known) T.x->failures.insert(p.data(), mi, xf);
-      }
-      scan_options.x_fail = &xf;
-      if (detail::scan_point(T, p.data(), p.data() + mi, horizon, scan_options).entered) good.push_back(p);
     }
+    std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto& f : found) good.push_back(std::move(f.second));
   }
   // 2b. A seed the grid may miss: r_i placing the equilibrium at the centre of S_j(r_j) (least
   //     squares over the tracked coordinates that S_j bounds), r_j at the centre of R_j.

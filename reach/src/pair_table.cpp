@@ -595,6 +595,65 @@ bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const dou
   return rows.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
 }
 
+void EntryScanner::reset(const double* ri, std::size_t x_fail) {
+  const Eigen::Index mi = t_.mi;
+  const double* o = t_.in.ri_origin.size() ? t_.in.ri_origin.data() : nullptr;
+  ri_terms_.resize(static_cast<std::size_t>(2 * mi));
+  for (Eigen::Index l = 0; l < mi; ++l) {  // as PointTerms computes them
+    const double ol = o ? o[l] : 0.0;
+    ri_terms_[static_cast<std::size_t>(l)] = ri[l];
+    ri_terms_[static_cast<std::size_t>(mi + l)] = std::max(ri[l] - ol, ol - ri[l]);
+  }
+  filled_ = 0;
+  x_fail_ = x_fail;
+}
+
+void EntryScanner::fill_to(std::size_t s) {
+  const Eigen::Index mi = t_.mi, n = t_.n_in;
+  if (tube_.size() < t_.samples * static_cast<std::size_t>(n)) tube_.resize(t_.samples * static_cast<std::size_t>(n));
+  const double* f = ri_terms_.data();
+  for (; filled_ <= s; ++filled_)
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const double* c = t_.in.tube(filled_, q);
+      double v = 0.0;
+      for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * f[l] + c[mi + l] * f[mi + l];
+      v += c[2 * mi];
+      tube_[filled_ * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] = v;
+    }
+}
+
+bool EntryScanner::entered(const double* rj, double horizon) {
+  const Eigen::Index mj = t_.mj, n = t_.n_in;
+  const std::size_t K = t_.samples;
+  target_.resize(static_cast<std::size_t>(n));
+  for (Eigen::Index q = 0; q < n; ++q) {  // as PointTerms::target_part
+    const double* c = t_.in.target_row(q);
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mj; ++l) v += c[l] * rj[l] + c[mj + l] * std::abs(rj[l]);
+    target_[static_cast<std::size_t>(q)] = v;
+  }
+  auto holds = [&](std::size_t s, Eigen::Index q) {
+    const double v = tube_[s * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] + target_[static_cast<std::size_t>(q)];
+    const double b = t_.in.b(q);
+    return t_.in.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
+  };
+  for (std::size_t s = 0; s < K; ++s) {  // scan_point's loop with a known x_fail
+    if (t_.times[s] > horizon) return false;
+    const std::size_t need = std::max<std::size_t>(s, 1);
+    if (need > K - 1 || need > x_fail_) return false;
+    if (!t_.time_ok[s]) continue;
+    if (s >= filled_) fill_to(s);
+    bool all = n == 0 || holds(s, first_in_);
+    for (Eigen::Index q = 0; q < n && all; ++q)
+      if (q != first_in_ && !holds(s, q)) {
+        all = false;
+        first_in_ = q;
+      }
+    if (all) return true;
+  }
+  return false;
+}
+
 std::size_t first_x_failure(const PairTable& t, const double* ri) {
   // The X_i rows have zero r_j coefficients (build writes zeros there), so r_j = 0 gives the
   // same sums as any r_j: s + 0·r_j = s.

@@ -198,6 +198,27 @@ struct ScanOptions {
 PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon,
                      const ScanOptions& options = {});
 
+/// scan_point's `entered` for many r_j at one r_i (the grid of analyse_pair), with the same
+/// arithmetic and so the same answers: the tube terms of the entry rows at r_i are computed once
+/// per sample, as scan_point computes them, and serve every r_j. Upward rounding, as scan_point.
+class EntryScanner {
+ public:
+  explicit EntryScanner(const PairTable& t) : t_(t) {}
+  /// Starts a new r_i (size mi), for which X_i is shown on segments [0, x_fail).
+  void reset(const double* ri, std::size_t x_fail);
+  /// Whether the pair (r_i, rj) enters S_j by the horizon (scan_point(...).entered).
+  bool entered(const double* rj, double horizon);
+
+ private:
+  void fill_to(std::size_t s);  // tube terms of samples [0, s]
+  const PairTable& t_;
+  std::vector<double> ri_terms_;  // [r_i | |r_i − r0|]
+  std::vector<double> tube_;      // [s * n_in + q]: Σ tube terms + κ of row q at sample s
+  std::vector<double> target_;    // per row q at the current r_j
+  std::size_t filled_ = 0, x_fail_ = 0;
+  Eigen::Index first_in_ = 0;
+};
+
 /// The first segment of the table on which X_i is not shown for r_i (t.samples − 1 when it is
 /// shown on all of them), as scan_point finds it. Upward rounding, as scan_point.
 std::size_t first_x_failure(const PairTable& t, const double* ri);
