@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <variant>
@@ -134,45 +135,46 @@ struct XProgress {
   Eigen::VectorXd lo_i, hi_i;  // the r_i box (size 0: nothing known yet)
   std::size_t shown = 0;       // segments [0, shown) shown inside X_i
   bool failed = false;         // and segment `shown` could not be shown
+  /// Keys this to the r_i box of b (forgetting what was known of another box).
+  void key(const RefBox& b) {
+    if (lo_i.size() == b.lo_i.size() && lo_i == b.lo_i && hi_i == b.hi_i) return;
+    *this = XProgress{b.lo_i, b.hi_i, 0, false};
+  }
+  /// Whether X_i is shown on segments [0, need) for the box of bt (computed inside
+  /// RoundUpward, keyed to this), resuming where the last call stopped.
+  bool shown_to(const PairTable& t, const BoxTerms& bt, std::size_t need) {
+    while (shown < need) {
+      if (failed) return false;
+      for (Eigen::Index q = 0; q < t.n_x; ++q)
+        if (!bt.holds(t.x->rows, static_cast<Eigen::Index>(shown) * t.n_x + q)) {
+          failed = true;
+          return false;
+        }
+      ++shown;
+    }
+    return true;
+  }
 };
 
-// Like scan_point, for a whole box (inside RoundUpward).
-BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress* xp = nullptr) {
+// Like scan_point, for a whole box (inside RoundUpward). The entry is searched from sample
+// `start` on (X_i is still shown from t = 0): a caller that knows that no earlier sample can
+// be the box's entry (the entry of a smaller box it contains, see grow) saves the scan; an
+// entry found is proven all the same.
+BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress* xp = nullptr, std::size_t start = 0) {
   BoxScan bs;
   const std::size_t K = t.samples;
   const BoxTerms bt(b, t.in.ri_origin);
-  std::size_t checked_x = 0;
-  bool x_known_failed = false;
-  if (xp) {
-    if (xp->lo_i.size() == b.lo_i.size() && xp->lo_i == b.lo_i && xp->hi_i == b.hi_i) {
-      checked_x = xp->shown;
-      x_known_failed = xp->failed;
-    } else {
-      *xp = XProgress{b.lo_i, b.hi_i, 0, false};
-    }
-  }
+  XProgress local;
+  XProgress& x = xp ? *xp : local;
+  x.key(b);
   Eigen::Index first_in = 0;
   std::vector<double> in_target(static_cast<std::size_t>(t.n_in));
   for (Eigen::Index q = 0; q < t.n_in; ++q) in_target[static_cast<std::size_t>(q)] = bt.target_part(t.in, q);
-  for (std::size_t s = 0; s < K; ++s) {
+  for (std::size_t s = start; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
-    bool xfail = x_known_failed && checked_x < need;
-    while (!xfail && checked_x < need) {
-      for (Eigen::Index q = 0; q < t.n_x; ++q)
-        if (!bt.holds(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) {
-          xfail = true;
-          break;
-        }
-      if (xfail) break;
-      ++checked_x;
-    }
-    if (xp) {
-      xp->shown = checked_x;
-      xp->failed = xfail;
-    }
-    if (xfail) break;
+    if (!x.shown_to(t, bt, need)) break;
     if (!t.time_ok[s]) continue;
     // The entry row that failed last first (as in scan_point; the order does not matter).
     auto in_holds = [&](Eigen::Index q) { return bt.holds(t.in, s, q, in_target[static_cast<std::size_t>(q)]); };
@@ -224,7 +226,12 @@ double row_threshold_up(double c, double d, double o, double cur, double R) {
 // before s, each row being monotone in the face position (term_max of a convex term). Lower
 // faces are handled mirrored (x = −v), so "outward" is always "up". Round to nearest: a
 // proposal for grow, which verifies it with scan_box.
-double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool upper, double horizon) {
+// `start`: samples before it cannot be the entry of b (b's proven entry sample, see scan_box),
+// so their entry rows, which do not hold at b, give no threshold. xp: what is known of X_i for
+// b's r_i box (extended here for r_j faces: the X_i rows do not involve r_j, so for those
+// faces they only cut the scan where X_i is no longer shown).
+double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool upper, double horizon, std::size_t start,
+                  XProgress& xp) {
   const Eigen::Index mi = t.mi, mj = t.mj;
   const bool on_i = l < mi;
   const Eigen::Index ci = on_i ? l : l - mi;
@@ -263,17 +270,28 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
   double x_prefix = kInf;   // min threshold over the X_i rows of segments [0, checked_x)
   std::size_t checked_x = 0;
   Eigen::Index first_in = 0;
+  std::optional<BoxTerms> bt_up;  // for r_j faces: X_i shown as scan_box shows it
+  if (!on_i) {
+    RoundUpward up;
+    bt_up.emplace(b, t.in.ri_origin);
+    xp.key(b);
+  }
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
-    while (checked_x < need) {
-      for (Eigen::Index q = 0; q < t.n_x; ++q)
-        x_prefix = std::min(x_prefix, threshold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
-      ++checked_x;
+    if (on_i) {
+      while (checked_x < need) {
+        for (Eigen::Index q = 0; q < t.n_x; ++q)
+          x_prefix = std::min(x_prefix, threshold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q));
+        ++checked_x;
+      }
+    } else if (s >= start) {
+      RoundUpward up;
+      if (!xp.shown_to(t, *bt_up, need)) x_prefix = -kInf;
     }
     if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
-    if (!t.time_ok[s]) continue;
+    if (s < start || !t.time_ok[s]) continue;
     // A sample whose entry rows cannot beat `best` changes nothing, whichever row shows it: the
     // row that showed it at the last sample is tried first (it usually does again).
     double e = t.n_in ? in_threshold(s, first_in) : kInf;
@@ -615,9 +633,15 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   full_lo << Ri.lower(), Rj.lower();
   full_hi << Ri.upper(), Rj.upper();
   XProgress x_progress;
+  // The entry sample of the last box proven by box_ok. grow only tests boxes that contain the
+  // last proven one, and a box that contains another cannot enter before it (its rows hold at a
+  // sample only if they hold for the smaller box), so the scans start there.
+  std::size_t proven_entry = 0;
   auto box_ok = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
     RoundUpward up;
-    return scan_box(T, split(lo, hi), horizon, &x_progress).entered;
+    const BoxScan bs = scan_box(T, split(lo, hi), horizon, &x_progress, proven_entry);
+    if (bs.entered) proven_entry = bs.entry_sample;
+    return bs.entered;
   };
   // Grows each face outward (towards the reference box, or to infinity when the capped grid
   // touched an unbounded side), keeping the box proven consistent. The rows are monotone in each
@@ -632,7 +656,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const double limit = side ? full_hi(l) : full_lo(l);
           if (v == limit) continue;
           const double keep = v;
-          const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon);
+          const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon, proven_entry, x_progress);
           double far = side ? std::min(limit, proposal) : std::max(limit, proposal);
           if (!(side ? far > keep : far < keep)) continue;  // no room (or NaN)
           bool moved = false;
@@ -728,6 +752,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     for (std::size_t q = 0; q < good.size(); ++q)
       if ((good[q] - centroid).squaredNorm() < (good[best] - centroid).squaredNorm()) best = q;
     Eigen::VectorXd lo = good[best], hi = good[best];
+    proven_entry = 0;  // a new start: a point, not the boxes proven before
     grow(lo, hi);
     RoundUpward up;
     const BoxScan bs = scan_box(T, split(lo, hi), horizon);
