@@ -1,5 +1,10 @@
 #include <switchyard/graph/export.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <string_view>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -25,11 +30,12 @@ json box(const Box& b) {
   return {{"lower", vec(b.lower())}, {"upper", vec(b.upper())}, {"boundary", b.boundary() == Boundary::Open ? "open" : "closed"}};
 }
 
-const char* kind(RejectionKind k) {
+// The kind of a rejection as JSON text (a quoted string).
+const char* kind_json(RejectionKind k) {
   switch (k) {
-    case RejectionKind::NotConsistent: return "not-consistent";
-    case RejectionKind::NotProduct: return "not-product";
-    default: return "unknown";
+    case RejectionKind::NotConsistent: return "\"not-consistent\"";
+    case RejectionKind::NotProduct: return "\"not-product\"";
+    default: return "\"unknown\"";
   }
 }
 
@@ -46,6 +52,127 @@ std::string dot_id(const std::string& s) {
 
 namespace {
 
+// graph_json writes the text that dump(2) of the whole document would give, but directly: at
+// N = 500 the file is ~360 MB (1.35 million links), and building, dumping and re-indenting one
+// nlohmann object per element took seconds. nlohmann still produces every string and number
+// (escaping, its shortest round-trip doubles, its error on invalid UTF-8), so the bytes cannot
+// drift from its formatting; only the fixed layout of dump(2) is spelled out here.
+//
+// Layout of dump(2) for this document: top-level keys at 2 spaces, elements of their arrays at 4,
+// the members of an element object at 6, and each deeper level 2 more.
+
+// Appends a string as dump() writes it: quoted and escaped. dump() copies printable ASCII other
+// than '"' and '\\' unchanged (it escapes only those two, control characters and, with
+// ensure_ascii, non-ASCII), so such strings, the long generated reasons among them, skip the
+// serializer; any other string goes through nlohmann, which also rejects invalid UTF-8 as
+// dump() of the whole document would.
+void append_quoted(std::string& out, const std::string& s) {
+  const bool plain = std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7e && c != '"' && c != '\\'; });
+  if (plain) {
+    out += '"';
+    out += s;
+    out += '"';
+  } else {
+    out += json(s).dump();
+  }
+}
+
+std::string quoted(const std::string& s) {
+  std::string out;
+  append_quoted(out, s);
+  return out;
+}
+
+// A number as dump() writes it; vec() stores non-finite values as null, and dump() writes a
+// non-finite double as null too, so both paths agree.
+void append_number(std::string& out, double x) {
+  if (std::isfinite(x)) {
+    out += json(x).dump();
+  } else {
+    out += "null";
+  }
+}
+
+// An array of numbers as dump(2) writes it when its key is indented by `indent` spaces.
+void append_numbers(std::string& out, std::span<const double> v, std::size_t indent) {
+  if (v.empty()) {
+    out += "[]";
+    return;
+  }
+  out += "[\n";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out.append(indent + 2, ' ');
+    append_number(out, v[i]);
+    out += i + 1 < v.size() ? ",\n" : "\n";
+  }
+  out.append(indent, ' ');
+  out += ']';
+}
+
+std::span<const double> values(const Eigen::VectorXd& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+
+// box() as dump(2) writes it when its key is indented by `indent` spaces.
+void append_box(std::string& out, const Box& b, std::size_t indent) {
+  const std::string pad(indent + 2, ' ');
+  out += "{\n";
+  out += pad;
+  out += "\"lower\": ";
+  append_numbers(out, values(b.lower()), indent + 2);
+  out += ",\n";
+  out += pad;
+  out += "\"upper\": ";
+  append_numbers(out, values(b.upper()), indent + 2);
+  out += ",\n";
+  out += pad;
+  out += b.boundary() == Boundary::Open ? "\"boundary\": \"open\"\n" : "\"boundary\": \"closed\"\n";
+  out.append(indent, ' ');
+  out += '}';
+}
+
+// One object element of a top-level array, laid out as dump(2) does at that depth: "{" at 4
+// spaces, one member per line at 6, "}" at 4 (written by end()). Every element has at least one
+// member, so the empty form "{}" is never needed.
+class Element {
+ public:
+  explicit Element(std::string& out) : out_(out) { out_ += "    {"; }
+  void end() { out_ += "\n    }"; }
+
+  // Starts member `key` (a fixed ASCII name that needs no escaping); the caller appends the value.
+  std::string& key(std::string_view key) {
+    out_ += first_ ? "\n      \"" : ",\n      \"";
+    first_ = false;
+    out_ += key;
+    out_ += "\": ";
+    return out_;
+  }
+  // Member `key` whose value is already JSON text (a quoted string or a literal).
+  void add(std::string_view key, std::string_view value) { this->key(key) += value; }
+
+ private:
+  std::string& out_;
+  bool first_ = true;
+};
+
+// `"key": [ ... ]` as dump(2) writes it at depth 1; element(i) appends element i at 4 spaces
+// (no trailing newline).
+template <class AppendElement>
+void append_array(std::string& out, std::string_view key, std::size_t count, AppendElement&& element) {
+  out += "  \"";
+  out += key;
+  out += "\": ";
+  if (count == 0) {
+    out += "[]";
+  } else {
+    out += "[\n";
+    for (std::size_t i = 0; i < count; ++i) {
+      element(i);
+      out += i + 1 < count ? ",\n" : "\n";
+    }
+    out += "  ]";
+  }
+  out += ",\n";  // "summary" always follows
+}
+
 // Appends `text` (a value's dump(2)) with every line after the first indented by `pad` more
 // spaces: nested at that depth, it reads exactly as dump(2) of the enclosing document would.
 void append_indented(std::string& out, const std::string& text, std::size_t pad) {
@@ -55,75 +182,97 @@ void append_indented(std::string& out, const std::string& text, std::size_t pad)
   }
 }
 
-// `"key": [ ... ]` as dump(2) writes it at depth 1, one element at a time (element(i) is built,
-// dumped and dropped), so that no document of the whole graph is held in memory: at N = 1000
-// the links alone are 7 million objects.
-template <class Element>
-void append_array(std::string& out, const char* key, std::size_t count, Element&& element, bool last) {
-  out += fmt::format("  \"{}\": ", key);
-  if (count == 0) {
-    out += "[]";
-  } else {
-    out += "[\n";
-    for (std::size_t i = 0; i < count; ++i) {
-      out += "    ";
-      append_indented(out, element(i).dump(2), 4);
-      out += i + 1 < count ? ",\n" : "\n";
-    }
-    out += "  ]";
+// About the output size (a little more, unless many characters need escapes), so that the string
+// is allocated once instead of being copied each time it doubles (hundreds of MB at N = 500).
+std::size_t estimated_size(const ConsistentGraph& g, const std::vector<std::string>& mode_q,
+                           const std::vector<std::string>& submode_q) {
+  // Per element: the fixed text of its keys and layout; kNumber covers one number with its line.
+  constexpr std::size_t kNumber = 40;
+  const auto dim = [](const Eigen::VectorXd& v) { return static_cast<std::size_t>(v.size()); };
+  std::size_t n = 1024;
+  for (const std::string& m : mode_q) n += 8 + m.size();
+  for (std::size_t t = 0; t < g.transitions.size(); ++t) {
+    const Transition& x = g.transitions[t];
+    n += 400 + mode_q[x.from].size() + mode_q[x.to].size() + submode_q[2 * t].size() + submode_q[2 * t + 1].size() +
+         x.how.size() + kNumber * (2 + 2 * dim(x.from_refs.lower()) + 2 * dim(x.to_refs.lower()));
   }
-  out += last ? "\n" : ",\n";
+  for (const Rejection& r : g.rejected) {
+    n += 120 + mode_q[r.from].size() + mode_q[r.to].size() + r.reason.size() +
+         (r.witness ? 20 + kNumber * dim(*r.witness) : 0);
+  }
+  for (std::size_t s = 0; s < g.submode_count(); ++s) {
+    const Transition& x = g.transitions[s / 2];
+    n += 120 + submode_q[s].size() + mode_q[g.submode_mode(s)].size() + mode_q[x.from].size() + mode_q[x.to].size();
+  }
+  std::size_t a = 0;
+  for (std::size_t k = 0; k < g.link_count(); ++k) {
+    while (g.link_offsets[a + 1] <= k) ++a;
+    n += 48 + submode_q[2 * a + 1].size() + submode_q[2 * std::size_t{g.link_targets[k]}].size();
+  }
+  return n;
 }
 
 }  // namespace
 
 std::string graph_json(const ConsistentGraph& g) {
-  std::string out = "{\n";
-  append_array(out, "modes", g.modes.size(), [&](std::size_t i) { return json(g.modes[i]); }, false);
-  append_array(
-      out, "transitions", g.transitions.size(),
-      [&](std::size_t t) {
-        const Transition& x = g.transitions[t];
-        return json{{"from", g.modes[x.from]},
-                    {"to", g.modes[x.to]},
-                    {"from_refs", box(x.from_refs)},
-                    {"to_refs", box(x.to_refs)},
-                    {"entry_time", {x.entry_lower, x.entry_upper}},
-                    {"origin", x.origin == Origin::Paper ? "paper" : "product-cover"},
-                    {"exit_submode", g.submode_name(2 * t)},
-                    {"entry_submode", g.submode_name(2 * t + 1)},
-                    {"how", x.how}};
-      },
-      false);
-  append_array(
-      out, "rejected", g.rejected.size(),
-      [&](std::size_t i) {
-        const Rejection& r = g.rejected[i];
-        json e = {{"from", g.modes[r.from]}, {"to", g.modes[r.to]}, {"kind", kind(r.kind)}, {"reason", r.reason}};
-        if (r.witness) e["witness"] = vec(*r.witness);
-        return e;
-      },
-      false);
-  append_array(
-      out, "submodes", g.submode_count(),
-      [&](std::size_t s) {
-        const Transition& x = g.transitions[s / 2];
-        return json{{"name", g.submode_name(s)},
-                    {"mode", g.modes[g.submode_mode(s)]},
-                    {"from", g.modes[x.from]},
-                    {"to", g.modes[x.to]},
-                    {"role", s % 2 == 0 ? "exit" : "entry"}};
-      },
-      false);
+  // Every name is escaped once: a submode name appears in up to thousands of links.
+  std::vector<std::string> mode_q, submode_q;
+  mode_q.reserve(g.modes.size());
+  for (const std::string& m : g.modes) mode_q.push_back(quoted(m));
+  submode_q.reserve(g.submode_count());
+  for (std::size_t s = 0; s < g.submode_count(); ++s) submode_q.push_back(quoted(g.submode_name(s)));
+
+  std::string out;
+  out.reserve(estimated_size(g, mode_q, submode_q));
+  out += "{\n";
+  append_array(out, "modes", g.modes.size(), [&](std::size_t i) {
+    out += "    ";
+    out += mode_q[i];
+  });
+  append_array(out, "transitions", g.transitions.size(), [&](std::size_t t) {
+    const Transition& x = g.transitions[t];
+    Element e(out);
+    e.add("from", mode_q[x.from]);
+    e.add("to", mode_q[x.to]);
+    append_box(e.key("from_refs"), x.from_refs, 6);
+    append_box(e.key("to_refs"), x.to_refs, 6);
+    const double entry_time[] = {x.entry_lower, x.entry_upper};
+    append_numbers(e.key("entry_time"), entry_time, 6);
+    e.add("origin", x.origin == Origin::Paper ? "\"paper\"" : "\"product-cover\"");
+    e.add("exit_submode", submode_q[2 * t]);
+    e.add("entry_submode", submode_q[2 * t + 1]);
+    append_quoted(e.key("how"), x.how);
+    e.end();
+  });
+  append_array(out, "rejected", g.rejected.size(), [&](std::size_t i) {
+    const Rejection& r = g.rejected[i];
+    Element e(out);
+    e.add("from", mode_q[r.from]);
+    e.add("to", mode_q[r.to]);
+    e.add("kind", kind_json(r.kind));
+    append_quoted(e.key("reason"), r.reason);
+    if (r.witness) append_numbers(e.key("witness"), values(*r.witness), 6);
+    e.end();
+  });
+  append_array(out, "submodes", g.submode_count(), [&](std::size_t s) {
+    const Transition& x = g.transitions[s / 2];
+    Element e(out);
+    e.add("name", submode_q[s]);
+    e.add("mode", mode_q[g.submode_mode(s)]);
+    e.add("from", mode_q[x.from]);
+    e.add("to", mode_q[x.to]);
+    e.add("role", s % 2 == 0 ? "\"exit\"" : "\"entry\"");
+    e.end();
+  });
   // Links in CSR order: link k belongs to the transition a with link_offsets[a] <= k < [a + 1].
   std::size_t a = 0;
-  append_array(
-      out, "links", g.link_count(),
-      [&](std::size_t k) {
-        while (g.link_offsets[a + 1] <= k) ++a;
-        return json{{"from", g.submode_name(2 * a + 1)}, {"to", g.submode_name(2 * std::size_t{g.link_targets[k]})}};
-      },
-      false);
+  append_array(out, "links", g.link_count(), [&](std::size_t k) {
+    while (g.link_offsets[a + 1] <= k) ++a;
+    Element e(out);
+    e.add("from", submode_q[2 * a + 1]);
+    e.add("to", submode_q[2 * std::size_t{g.link_targets[k]}]);
+    e.end();
+  });
   const json summary = {{"modes", g.modes.size()},
                         {"transitions", g.transitions.size()},
                         {"rejected", g.rejected.size()},
