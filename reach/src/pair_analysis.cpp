@@ -135,10 +135,13 @@ struct XProgress {
   Eigen::VectorXd lo_i, hi_i;  // the r_i box (size 0: nothing known yet)
   std::size_t shown = 0;       // segments [0, shown) shown inside X_i
   bool failed = false;         // and segment `shown` could not be shown
+  /// Known for every r_i box this is keyed to (XRows::whole, when the boxes lie inside the
+  /// reference box): segments [0, floor) are shown.
+  std::size_t floor = 0;
   /// Keys this to the r_i box of b (forgetting what was known of another box).
   void key(const RefBox& b) {
     if (lo_i.size() == b.lo_i.size() && lo_i == b.lo_i && hi_i == b.hi_i) return;
-    *this = XProgress{b.lo_i, b.hi_i, 0, false};
+    *this = XProgress{b.lo_i, b.hi_i, floor, false, floor};
   }
   /// Whether X_i is shown on segments [0, need) for the box of bt (computed inside
   /// RoundUpward, keyed to this), resuming where the last call stopped.
@@ -464,10 +467,23 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
                             from.name, to.name);
     return pa;
   }
+  // Where the tube leaves X_i for the whole R_i (once per tube and `from`): every box and point
+  // below lies in R_i, and their X_i checks start there.
+  std::call_once(T.x->whole_once, [&] {
+    RoundUpward up;
+    const RefBox whole = ref_box(Ri, Rj);
+    const BoxTerms bt(whole, T.in.ri_origin);
+    XProgress xp;
+    xp.key(whole);
+    xp.shown_to(T, bt, T.samples == 0 ? 0 : T.samples - 1);
+    T.x->whole = xp.shown;
+  });
+  XProgress x_progress;
+  x_progress.floor = T.x->whole;
   // 1. The whole product R_i × R_j.
   {
     RoundUpward up;
-    const BoxScan bs = scan_box(T, ref_box(Ri, Rj), horizon);
+    const BoxScan bs = scan_box(T, ref_box(Ri, Rj), horizon, &x_progress);
     if (bs.entered) {
       pa.verdict = Consistency::Consistent;
       pa.shape = ProductShape::Product;
@@ -546,7 +562,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         if (!started) {
           // Other targets of this tube may have met this r_i already (their grids share values).
           const auto known = T.x->failures.find(p.data(), mi);
-          const std::size_t xf = known ? *known : detail::first_x_failure(T, p.data());
+          const std::size_t xf = known ? *known : detail::first_x_failure(T, p.data(), T.x->whole);
           if (!known) T.x->failures.insert(p.data(), mi, xf);
           scanner.reset(p.data(), xf);
           started = true;
@@ -632,7 +648,6 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   Eigen::VectorXd full_lo(dims), full_hi(dims);
   full_lo << Ri.lower(), Rj.lower();
   full_hi << Ri.upper(), Rj.upper();
-  XProgress x_progress;
   // The entry sample of the last box proven by box_ok. grow only tests boxes that contain the
   // last proven one, and a box that contains another cannot enter before it (its rows hold at a
   // sample only if they hold for the smaller box), so the scans start there.
@@ -690,7 +705,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   if (hull_ok) {
     grow(hlo, hhi);
     RoundUpward up;
-    const BoxScan bs = scan_box(T, split(hlo, hhi), horizon);
+    // (the last box proven: its entry is proven_entry, as scanning from 0 would find it)
+    const BoxScan bs = scan_box(T, split(hlo, hhi), horizon, &x_progress, proven_entry);
     pa.shape = ProductShape::Product;
     pa.from_refs = Box(hlo.head(mi), hhi.head(mi));
     pa.to_refs = Box(hlo.tail(mj), hhi.tail(mj));
@@ -755,7 +771,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     proven_entry = 0;  // a new start: a point, not the boxes proven before
     grow(lo, hi);
     RoundUpward up;
-    const BoxScan bs = scan_box(T, split(lo, hi), horizon);
+    const BoxScan bs = scan_box(T, split(lo, hi), horizon, &x_progress, proven_entry);
     if (bs.entered) {
       pa.largest_product = std::make_pair(Box(lo.head(mi), hi.head(mi)), Box(lo.tail(mj), hi.tail(mj)));
       pa.entry_upper = T.times[bs.entry_sample];

@@ -654,12 +654,12 @@ bool EntryScanner::entered(const double* rj, double horizon) {
   return false;
 }
 
-std::size_t first_x_failure(const PairTable& t, const double* ri) {
+std::size_t first_x_failure(const PairTable& t, const double* ri, std::size_t from_segment) {
   // The X_i rows have zero r_j coefficients (build writes zeros there), so r_j = 0 gives the
   // same sums as any r_j: s + 0·r_j = s.
   const PointTerms pt(t, ri, nullptr);
   const std::size_t K = t.samples;
-  for (std::size_t seg = 0; seg + 1 < K; ++seg)
+  for (std::size_t seg = from_segment; seg + 1 < K; ++seg)
     if (!pt.x_ok(t, seg)) return seg;
   return K == 0 ? 0 : K - 1;
 }

@@ -91,6 +91,11 @@ class XFailureCache {
 struct XRows {
   LinearRows rows;
   XFailureCache failures;
+  /// Segments [0, whole) on which X_i is shown for the whole reference box of `from` (upward,
+  /// as a box scan shows it): then it holds there for every r_i of that box, so scans of boxes
+  /// and points inside it start at `whole`. Set once, by the first pair analysis that uses it.
+  mutable std::once_flag whole_once;
+  mutable std::size_t whole = 0;
 };
 
 struct PairTable {
@@ -221,6 +226,7 @@ class EntryScanner {
 
 /// The first segment of the table on which X_i is not shown for r_i (t.samples − 1 when it is
 /// shown on all of them), as scan_point finds it. Upward rounding, as scan_point.
-std::size_t first_x_failure(const PairTable& t, const double* ri);
+/// Segments before `from_segment` are taken as shown (XRows::whole, for r_i in the reference box).
+std::size_t first_x_failure(const PairTable& t, const double* ri, std::size_t from_segment = 0);
 
 }  // namespace switchyard::reach::detail
