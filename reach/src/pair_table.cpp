@@ -205,6 +205,7 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
     }
     finish_sample(c, mi, sup, tube.reference_origin);
   }
+  D->summarize();
   return D;
 }
 
@@ -251,6 +252,7 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
       finish_sample(c, mi, support_upper(Z, dirs[q]), tube.reference_origin);
     }
   }
+  for (auto& D : out) D->summarize();
   return {out.begin(), out.end()};
 }
 
@@ -486,6 +488,27 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
 
 }  // namespace
 
+void DirectionRows::summarize() {
+  const auto st = static_cast<std::size_t>(stride()), m = static_cast<std::size_t>(mi);
+  const std::size_t n = coef.size() / st;
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  blocks.assign(nb * (3 * m + 1), 0.0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    double* b = blocks.data() + k * (3 * m + 1);
+    const std::size_t end = std::min(n, (k + 1) * kBlock);
+    for (std::size_t s = k * kBlock; s < end; ++s) {
+      const double* c = coef.data() + s * st;
+      const bool first = s == k * kBlock;
+      for (std::size_t l = 0; l < m; ++l) {
+        b[l] = first ? c[l] : std::min(b[l], c[l]);
+        b[m + l] = first ? c[l] : std::max(b[m + l], c[l]);
+        b[2 * m + l] = first ? c[m + l] : std::min(b[2 * m + l], c[m + l]);
+      }
+      b[3 * m] = first ? c[2 * m] : std::min(b[3 * m], c[2 * m]);
+    }
+  }
+}
+
 bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj) {
   const double* c = rows.coef.data() + row * rows.coef.cols();
   const Eigen::Index mi = rows.mi, mj = rows.mj;
@@ -604,8 +627,39 @@ void EntryScanner::reset(const double* ri, std::size_t x_fail) {
     ri_terms_[static_cast<std::size_t>(l)] = ri[l];
     ri_terms_[static_cast<std::size_t>(mi + l)] = std::max(ri[l] - ol, ol - ri[l]);
   }
+  ri_.assign(ri, ri + mi);
+  abs_low_.resize(static_cast<std::size_t>(mi));
+  {
+    RoundDownward down;
+    for (Eigen::Index l = 0; l < mi; ++l) {
+      const double ol = o ? o[l] : 0.0;
+      abs_low_[static_cast<std::size_t>(l)] = std::max(ri[l] - ol, ol - ri[l]);  // each below ±(r − o)
+    }
+  }
   filled_ = 0;
+  blocks_ = 0;
   x_fail_ = x_fail;
+}
+
+void EntryScanner::fill_blocks_to(std::size_t k) {
+  const Eigen::Index mi = t_.mi, n = t_.n_in;
+  const std::size_t nb = (t_.samples + DirectionRows::kBlock - 1) / DirectionRows::kBlock;
+  if (block_low_.size() < nb * static_cast<std::size_t>(n)) block_low_.resize(nb * static_cast<std::size_t>(n));
+  // α_s·r ≥ min(min α·r, max α·r), d_s·|r − r0| ≥ min d·|r − r0| (d ≥ 0) and κ_s ≥ min κ at every
+  // sample of the block, each product and sum rounded down: below the exact value of the row's
+  // tube terms, and so below what fill_to computes upward.
+  RoundDownward down;
+  for (; blocks_ <= k; ++blocks_)
+    for (Eigen::Index q = 0; q < n; ++q) {
+      const double* B = t_.in.dirs[static_cast<std::size_t>(q)]->block(blocks_);
+      double v = 0.0;
+      for (Eigen::Index l = 0; l < mi; ++l) {
+        const double r = ri_[static_cast<std::size_t>(l)];
+        v += std::min(B[l] * r, B[mi + l] * r) + B[2 * mi + l] * abs_low_[static_cast<std::size_t>(l)];
+      }
+      v += B[3 * mi];
+      block_low_[blocks_ * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] = v;
+    }
 }
 
 void EntryScanner::fill_to(std::size_t s) {
@@ -632,15 +686,50 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     for (Eigen::Index l = 0; l < mj; ++l) v += c[l] * rj[l] + c[mj + l] * std::abs(rj[l]);
     target_[static_cast<std::size_t>(q)] = v;
   }
+  // Row q fails at every sample of block k when block_low_ > b − (a lower bound of its target
+  // terms), rounded up: then the exact value of the row exceeds b there (>= for strict rows, so
+  // it fails as well), and so does what holds() computes. Such blocks are passed.
+  fail_above_.resize(static_cast<std::size_t>(n));
+  {
+    std::vector<double>& low = fail_above_;
+    {
+      RoundDownward down;
+      for (Eigen::Index q = 0; q < n; ++q) {
+        const double* c = t_.in.target_row(q);
+        double v = 0.0;
+        for (Eigen::Index l = 0; l < mj; ++l) v += c[l] * rj[l] + c[mj + l] * std::abs(rj[l]);
+        low[static_cast<std::size_t>(q)] = v;
+      }
+    }
+    for (Eigen::Index q = 0; q < n; ++q) low[static_cast<std::size_t>(q)] = t_.in.b(q) - low[static_cast<std::size_t>(q)];  // (upward)
+  }
   auto holds = [&](std::size_t s, Eigen::Index q) {
     const double v = tube_[s * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] + target_[static_cast<std::size_t>(q)];
     const double b = t_.in.b(q);
     return t_.in.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
   };
+  auto block_fails = [&](std::size_t k, Eigen::Index q) {
+    return block_low_[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] > fail_above_[static_cast<std::size_t>(q)];
+  };
+  constexpr std::size_t kB = DirectionRows::kBlock;
   for (std::size_t s = 0; s < K; ++s) {  // scan_point's loop with a known x_fail
     if (t_.times[s] > horizon) return false;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1 || need > x_fail_) return false;
+    if (s % kB == 0 && n > 0) {
+      const std::size_t k = s / kB;
+      if (k >= blocks_) fill_blocks_to(k);
+      bool fails = block_fails(k, first_in_);
+      for (Eigen::Index q = 0; q < n && !fails; ++q)
+        if (q != first_in_ && block_fails(k, q)) {
+          fails = true;
+          first_in_ = q;
+        }
+      if (fails) {
+        s = std::min(K, (k + 1) * kB) - 1;  // no entry in this block (the checks above recur at the next sample)
+        continue;
+      }
+    }
     if (!t_.time_ok[s]) continue;
     if (s >= filled_) fill_to(s);
     bool all = n == 0 || holds(s, first_in_);

@@ -41,10 +41,17 @@ struct LinearRows {
 /// with coef = [α_s (mi) | d_s (mi) | κ_s] per sample. It does not depend on any target: the
 /// rows of every target in direction a read it (built once per tube and direction).
 struct DirectionRows {
+  static constexpr std::size_t kBlock = 32;
   Eigen::Index mi = 0;
   std::vector<double> coef;
+  /// Per block of kBlock samples (samples [k kBlock, (k+1) kBlock), the last one shorter):
+  /// [min α (mi) | max α (mi) | min d (mi) | min κ] over the block, so that a scan can pass a
+  /// whole block in which a row provably fails (summarize() fills it from coef).
+  std::vector<double> blocks;
   Eigen::Index stride() const { return 2 * mi + 1; }
   const double* at(std::size_t s) const { return coef.data() + static_cast<Eigen::Index>(s) * stride(); }
+  const double* block(std::size_t k) const { return blocks.data() + k * static_cast<std::size_t>(3 * mi + 1); }
+  void summarize();
 };
 
 /// A block of conditions per sample, the same target rows at every sample s:
@@ -215,12 +222,17 @@ class EntryScanner {
   bool entered(const double* rj, double horizon);
 
  private:
-  void fill_to(std::size_t s);  // tube terms of samples [0, s]
+  void fill_to(std::size_t s);         // tube terms of samples [0, s]
+  void fill_blocks_to(std::size_t k);  // their lower bounds over blocks [0, k]
   const PairTable& t_;
+  std::vector<double> ri_;        // r_i
   std::vector<double> ri_terms_;  // [r_i | |r_i − r0|]
+  std::vector<double> abs_low_;   // lower bounds of |r_i − r0|
   std::vector<double> tube_;      // [s * n_in + q]: Σ tube terms + κ of row q at sample s
+  std::vector<double> block_low_; // [k * n_in + q]: a lower bound of the exact value of that over block k
   std::vector<double> target_;    // per row q at the current r_j
-  std::size_t filled_ = 0, x_fail_ = 0;
+  std::vector<double> fail_above_;  // per row q: a block whose lower bound exceeds this fails the row
+  std::size_t filled_ = 0, blocks_ = 0, x_fail_ = 0;
   Eigen::Index first_in_ = 0;
 };
 
