@@ -121,6 +121,61 @@ class BoxTerms {
   bool finite_;
 };
 
+// Whether an entry row provably fails, over the box, at every sample of a block of samples
+// (DirectionRows::blocks): a lower bound, rounded down, of the exact value whose upper bound
+// BoxTerms::holds computes. At an end x of a box side, α_s x ≥ min(min α x, max α x) and
+// d_s |x − r0| ≥ min d |x − r0| (d ≥ 0) at every sample of the block, and the row's value over
+// the box is at least its value at either end. A scan passes such blocks: the same answers.
+class BlockTest {
+ public:
+  // Inside RoundUpward (fail_above_ is rounded up).
+  BlockTest(const PairTable& t, const RefBox& b) : t_(t), b_(b) {
+    const Eigen::Index mi = t.mi, mj = t.mj, n = t.n_in;
+    usable_ = b.lo_i.allFinite() && b.hi_i.allFinite() && b.lo_j.allFinite() && b.hi_j.allFinite();
+    if (!usable_) return;
+    lo_abs_.resize(static_cast<std::size_t>(mi));
+    hi_abs_.resize(static_cast<std::size_t>(mi));
+    fail_above_.resize(static_cast<std::size_t>(n));
+    {
+      RoundDownward down;
+      for (Eigen::Index l = 0; l < mi; ++l) {
+        const double o = t.in.ri_origin(l);
+        lo_abs_[static_cast<std::size_t>(l)] = std::max(b.lo_i(l) - o, o - b.lo_i(l));
+        hi_abs_[static_cast<std::size_t>(l)] = std::max(b.hi_i(l) - o, o - b.hi_i(l));
+      }
+      for (Eigen::Index q = 0; q < n; ++q) {
+        const double* c = t.in.target_row(q);
+        double v = 0.0;
+        for (Eigen::Index l = 0; l < mj; ++l)
+          v += std::max(c[l] * b.lo_j(l) + c[mj + l] * std::abs(b.lo_j(l)), c[l] * b.hi_j(l) + c[mj + l] * std::abs(b.hi_j(l)));
+        fail_above_[static_cast<std::size_t>(q)] = v;
+      }
+    }
+    for (Eigen::Index q = 0; q < n; ++q)
+      fail_above_[static_cast<std::size_t>(q)] = t.in.b(q) - fail_above_[static_cast<std::size_t>(q)];
+  }
+  bool usable() const { return usable_; }
+  bool fails(std::size_t k, Eigen::Index q) const {
+    const Eigen::Index mi = t_.mi;
+    const double* B = t_.in.dirs[static_cast<std::size_t>(q)]->block(k);
+    RoundDownward down;
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mi; ++l) {
+      const double lo = b_.lo_i(l), hi = b_.hi_i(l), d = B[2 * mi + l];
+      v += std::max(std::min(B[l] * lo, B[mi + l] * lo) + d * lo_abs_[static_cast<std::size_t>(l)],
+                    std::min(B[l] * hi, B[mi + l] * hi) + d * hi_abs_[static_cast<std::size_t>(l)]);
+    }
+    v += B[3 * mi];
+    return v > fail_above_[static_cast<std::size_t>(q)];  // (NaN: not shown)
+  }
+
+ private:
+  const PairTable& t_;
+  const RefBox& b_;
+  bool usable_ = false;
+  std::vector<double> lo_abs_, hi_abs_, fail_above_;
+};
+
 struct BoxScan {
   bool entered = false;
   std::size_t entry_sample = 0;
@@ -173,10 +228,26 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
   Eigen::Index first_in = 0;
   std::vector<double> in_target(static_cast<std::size_t>(t.n_in));
   for (Eigen::Index q = 0; q < t.n_in; ++q) in_target[static_cast<std::size_t>(q)] = bt.target_part(t.in, q);
+  const BlockTest blocks(t, b);
+  constexpr std::size_t kB = detail::DirectionRows::kBlock;
   for (std::size_t s = start; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
+    if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable()) {
+      const std::size_t k = s / kB;
+      bool fails = blocks.fails(k, first_in);
+      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
+        if (q != first_in && blocks.fails(k, q)) {
+          fails = true;
+          first_in = q;
+        }
+      if (fails) {
+        // No entry in this block; X_i is shown up to the next sample examined, as before.
+        s = std::min(K, (k + 1) * kB) - 1;
+        continue;
+      }
+    }
     if (!x.shown_to(t, bt, need)) break;
     if (!t.time_ok[s]) continue;
     // The entry row that failed last first (as in scan_point; the order does not matter).
