@@ -225,11 +225,11 @@ std::shared_ptr<const DirectionRows> cached_direction_rows(const ModeTube& tube,
 }
 
 // The direction rows of several directions in one pass over the samples, from the sets
-// rebuilt per sample (not stored) and the maps of `maps` when given (a tube that differs from
-// this one only in its initial set has the same maps), rebuilt otherwise. This is the general
-// path that a test compares with the shared samples, and the path of a split table, whose tube
-// serves one table only.
-std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const ModeTube& tube, const AxisSamples* maps,
+// rebuilt per sample (not stored). α and d come from `base`'s cached rows when given (a tube
+// that differs from this one only in its initial set, whose maps are the same: a split table's
+// tube, which serves one table only), else from the maps rebuilt per sample (the general path
+// that a test compares with the shared one).
+std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const ModeTube& tube, const ModeTube* base,
                                                                           bool segments,
                                                                           const std::vector<Eigen::VectorXd>& dirs,
                                                                           Eigen::Index mi) {
@@ -237,18 +237,21 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
   const std::size_t count = segments ? (K == 0 ? 0 : K - 1) : K;
   std::vector<std::shared_ptr<DirectionRows>> out;
   for (std::size_t q = 0; q < dirs.size(); ++q) {
-    out.push_back(std::make_shared<DirectionRows>());
-    out.back()->mi = mi;
-    out.back()->coef.resize(count * static_cast<std::size_t>(2 * mi + 1));
+    if (base) {
+      out.push_back(std::make_shared<DirectionRows>(*cached_direction_rows(*base, axis_samples(*base), segments, dirs[q], mi)));
+    } else {
+      out.push_back(std::make_shared<DirectionRows>());
+      out.back()->mi = mi;
+      out.back()->coef.resize(count * static_cast<std::size_t>(2 * mi + 1));
+    }
   }
   std::optional<MatrixEnclosure> Mloc;
   for (std::size_t s = 0; s < count && !dirs.empty(); ++s) {
     const Zonotope Z = segments ? tube.segment_set(s) : tube.point_set(s);
-    if (!maps) Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
-    const MatrixEnclosure& M = maps ? (segments ? maps->seg_map[s] : maps->point_map[s]) : *Mloc;
+    if (!base) Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
     for (std::size_t q = 0; q < dirs.size(); ++q) {
       double* c = out[q]->coef.data() + static_cast<Eigen::Index>(s) * (2 * mi + 1);
-      lin_terms(M, dirs[q], c, c + mi);
+      if (!base) lin_terms(*Mloc, dirs[q], c, c + mi);
       finish_sample(c, mi, support_upper(Z, dirs[q]), tube.reference_origin);
     }
   }
@@ -257,14 +260,14 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
 }
 
 // Where a table's direction rows come from: the tube's shared samples and its cache (shared),
-// or one pass over the samples per kind (streamed; `maps` as for streamed_direction_rows).
+// or one pass over the samples per kind (streamed; `base` as for streamed_direction_rows).
 struct DirectionSource {
   const ModeTube& tube;
   const AxisSamples* shared = nullptr;
-  const AxisSamples* maps = nullptr;
+  const ModeTube* base = nullptr;
   Eigen::Index mi = 0;
   std::vector<std::shared_ptr<const DirectionRows>> operator()(bool segments, const std::vector<Eigen::VectorXd>& dirs) const {
-    if (!shared) return streamed_direction_rows(tube, maps, segments, dirs, mi);
+    if (!shared) return streamed_direction_rows(tube, base, segments, dirs, mi);
     std::vector<std::shared_ptr<const DirectionRows>> out;
     for (const auto& a : dirs) out.push_back(cached_direction_rows(tube, *shared, segments, a, mi));
     return out;
@@ -330,9 +333,10 @@ LinearRows x_rows_of(const SampledRows& X, std::size_t segments) {
 
 // known_x: the X_i rows of this tube and `from`, from an earlier table (they do not depend on
 // the target); null: they are built here.
-// maps: the shared samples of a tube with the same maps (the base tube of a split table).
+// base_tube: a tube with the same maps, whose cached rows give α and d (the base tube of a split
+// table).
 std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, bool use_axis,
-                                 std::shared_ptr<const XRows> known_x = nullptr, const AxisSamples* maps = nullptr) {
+                                 std::shared_ptr<const XRows> known_x = nullptr, const ModeTube* base_tube = nullptr) {
   auto T = std::make_shared<PairTable>();
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
@@ -425,8 +429,8 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   T->time_ok.assign(K, 1);
   // The tube's shared samples, or (a split table's tube, or use_axis = false: a test's
   // reference for the shared path) the sets streamed once per kind.
-  const AxisSamples* ax = use_axis && !maps ? &axis_samples(tube) : nullptr;
-  const DirectionSource source{tube, ax, maps, mi};
+  const AxisSamples* ax = use_axis && !base_tube ? &axis_samples(tube) : nullptr;
+  const DirectionSource source{tube, ax, base_tube, mi};
   std::vector<Eigen::VectorXd> in_dirs, seg_dirs;
   T->in = target_side(tr.inner, false, mi, mj, tube.reference_origin, in_dirs);
   T->in.dirs = source(false, in_dirs);
@@ -911,7 +915,7 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
                                to.references.upper(), note)) {
     // Its tube differs from this one in the initial set only: the same maps.
-    table = build(from, to, with_initial_base(tube, from, *rest), true, nullptr, &axis_samples(tube));
+    table = build(from, to, with_initial_base(tube, from, *rest), true, nullptr, &tube);
     table->split = true;
     table->split_note = std::move(note);
   } else {

@@ -2,6 +2,7 @@
 // Equal-shaped matrices, one per sample of a reach tube, stored in one contiguous block.
 
 #include <cstddef>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -13,6 +14,8 @@ namespace switchyard::reach {
 /// (Plain = Eigen::VectorXd, cols = 1), read as Eigen maps. A tube has thousands of samples:
 /// one heap block per sample cost as much time as the arithmetic and scattered the tube over
 /// the heap. Appending may move the block (invalidating maps read before); reserve() first.
+/// Copies share the block until one of them appends (copy on write): a tube that differs from
+/// another only in its initial set (with_initial_base) shares all its samples.
 template <class Plain>
 class PerSample {
  public:
@@ -28,13 +31,13 @@ class PerSample {
   Eigen::Index cols() const { return cols_; }
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
-  void reserve(std::size_t n) { data_.reserve(n * per()); }
+  void reserve(std::size_t n) { own().reserve(n * per()); }
   /// Gives back the reserved room when less than half of it is used (a tube stopped early).
   void release_unused() {
-    if (2 * data_.size() < data_.capacity()) data_.shrink_to_fit();
+    if (data_ && 2 * data_->size() < data_->capacity()) own().shrink_to_fit();
   }
 
-  ConstMap operator[](std::size_t s) const { return map(data_.data() + s * per()); }
+  ConstMap operator[](std::size_t s) const { return map(data_->data() + s * per()); }
   ConstMap at(std::size_t s) const {
     if (s >= count_) throw std::out_of_range("PerSample::at: no such sample");
     return (*this)[s];
@@ -44,17 +47,28 @@ class PerSample {
   /// Appends a copy of m (rows x cols).
   void push_back(const Eigen::Ref<const Plain>& m) {
     if (m.rows() != rows_ || m.cols() != cols_) throw std::invalid_argument("PerSample::push_back: shape mismatch");
-    for (Eigen::Index j = 0; j < cols_; ++j) data_.insert(data_.end(), m.col(j).data(), m.col(j).data() + rows_);
+    std::vector<double>& d = own();
+    for (Eigen::Index j = 0; j < cols_; ++j) d.insert(d.end(), m.col(j).data(), m.col(j).data() + rows_);
     ++count_;
   }
   /// Appends a sample and returns it for writing (entries zero).
   MutableMap push_back_zero() {
-    data_.resize(data_.size() + per(), 0.0);
+    std::vector<double>& d = own();
+    d.resize(d.size() + per(), 0.0);
     ++count_;
-    return MutableMap(data_.data() + (count_ - 1) * per(), rows_, cols_);
+    return MutableMap(d.data() + (count_ - 1) * per(), rows_, cols_);
   }
 
  private:
+  // The block, made this object's own first (a copy when shared).
+  std::vector<double>& own() {
+    if (!data_) {
+      data_ = std::make_shared<std::vector<double>>();
+    } else if (data_.use_count() > 1) {
+      data_ = std::make_shared<std::vector<double>>(*data_);
+    }
+    return *data_;
+  }
   std::size_t per() const { return static_cast<std::size_t>(rows_ * cols_); }
   ConstMap map(const double* p) const {
     if constexpr (Plain::ColsAtCompileTime == 1)
@@ -65,7 +79,7 @@ class PerSample {
   Eigen::Index rows_ = 0;
   Eigen::Index cols_ = 0;
   std::size_t count_ = 0;
-  std::vector<double> data_;
+  std::shared_ptr<std::vector<double>> data_;
 };
 
 }  // namespace switchyard::reach
