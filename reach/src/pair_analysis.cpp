@@ -339,11 +339,68 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     if (!(term_max(cl, dl, fixed, fixed, ol) <= Rv)) return -kInf;
     return upper ? row_threshold_up(cl, dl, ol, cur, Rv) : row_threshold_up(-cl, dl, -ol, -cur, Rv);
   };
+  // An upper bound of row q's thresholds over a block k of samples (DirectionRows::blocks),
+  // in the outward coordinate u (u = v upper, −v lower): with c ≥ c_min, d ≥ d_min and the
+  // other terms ≥ rest_min there, the row's value at u ≥ u0 = max(cur, o, 0) is at least
+  // (c_min + d_min) u − d_min o + rest_min, which passes b beyond u* = (b − rest_min + d_min o)
+  // / (c_min + d_min) (when c_min + d_min > 0); so no threshold of the block exceeds
+  // max(u0, u*). Only to pass blocks that cannot beat `best` (with a margin far above rounding:
+  // the proposal is the same).
+  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite() && b.lo_j.allFinite() && b.hi_j.allFinite();
+  auto block_cap = [&](std::size_t k, Eigen::Index q) -> double {
+    const double* B = t.in.dirs[static_cast<std::size_t>(q)]->block(k);
+    double rest = target_rest[static_cast<std::size_t>(q)] + B[3 * mi];
+    for (Eigen::Index m = 0; m < mi; ++m) {
+      if (on_i && m == ci) continue;
+      const double lo_m = b.lo_i(m), hi_m = b.hi_i(m), o = t.in.ri_origin(m), d = B[2 * mi + m];
+      rest += std::max(std::min(B[m] * lo_m, B[mi + m] * lo_m) + d * std::abs(lo_m - o),
+                       std::min(B[m] * hi_m, B[mi + m] * hi_m) + d * std::abs(hi_m - o));
+    }
+    double cmin, cmax, dmin, o;
+    if (on_i) {
+      cmin = B[ci];
+      cmax = B[mi + ci];
+      dmin = B[2 * mi + ci];
+      o = t.in.ri_origin(ci);
+    } else {
+      const double* c = t.in.target_row(q);
+      cmin = cmax = c[ci];
+      dmin = c[mj + ci];
+      o = 0.0;
+    }
+    if (!upper) {
+      const double c0 = cmin;
+      cmin = -cmax;
+      cmax = -c0;
+      o = -o;
+    }
+    const double slope = cmin + dmin;
+    if (!(slope > 0.0)) return kInf;
+    const double u0 = std::max({upper ? cur : -cur, o, 0.0});
+    const double ustar = (t.in.b(q) - rest + dmin * o) / slope;
+    if (std::isnan(ustar)) return kInf;
+    return std::max(u0, ustar);
+  };
+  auto block_passes = [&](std::size_t k, double best_now, Eigen::Index& first) {
+    if (!finite_box || t.n_in == 0 || !std::isfinite(best_now)) return false;
+    const double below = best_now - 1e-9 * std::max(1.0, std::abs(best_now));
+    if (block_cap(k, first) < below) return true;
+    for (Eigen::Index q = 0; q < t.n_in; ++q)
+      if (q != first && block_cap(k, q) < below) {
+        first = q;
+        return true;
+      }
+    return false;
+  };
   const std::size_t K = t.samples;
   double best = -kInf;      // outward coordinates
   double x_prefix = kInf;   // min threshold over the X_i rows of segments [0, checked_x)
-  std::size_t checked_x = 0;
-  Eigen::Index first_in = 0;
+  // X_i rows on segments before XRows::whole hold on the whole R_i (xp.floor): their thresholds
+  // lie beyond R_i's face, where the face stops anyway.
+  std::size_t checked_x = on_i ? std::min(xp.floor, K == 0 ? 0 : K - 1) : 0;
+  Eigen::Index first_in = 0, first_block = 0;
+  std::size_t passed_to = 0;  // samples before it lie in a block that cannot beat best
+  constexpr std::size_t kB = detail::DirectionRows::kBlock;
   std::optional<BoxTerms> bt_up;  // for r_j faces: X_i shown as scan_box shows it
   if (!on_i) {
     RoundUpward up;
@@ -366,6 +423,9 @@ double face_limit(const PairTable& t, const RefBox& b, Eigen::Index l, bool uppe
     }
     if (x_prefix <= best) break;  // x_prefix only decreases: no later sample does better
     if (s < start || !t.time_ok[s]) continue;
+    if (s >= passed_to && (s % kB == 0 || s == start) && block_passes(s / kB, best, first_block))
+      passed_to = (s / kB + 1) * kB;
+    if (s < passed_to) continue;
     // A sample whose entry rows cannot beat `best` changes nothing, whichever row shows it: the
     // row that showed it at the last sample is tried first (it usually does again).
     double e = t.n_in ? in_threshold(s, first_in) : kInf;
