@@ -671,6 +671,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     // same answers as scan_point). The consistent points are kept in grid order.
     std::vector<std::pair<std::size_t, Eigen::VectorXd>> found;
     detail::EntryScanner scanner(T);
+    std::vector<double> eq_in_part, eq_out_part;
     for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
       bool started = false;
       for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
@@ -683,11 +684,19 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
         // (the table's precomputed rows of the equilibrium witness, evaluated upward).
         if (T.eq_fast) {
+          if (rj_idx == 0) {  // the rows' r_i terms, once per r_i
+            eq_in_part.resize(static_cast<std::size_t>(T.eq_in.rows()));
+            eq_out_part.resize(static_cast<std::size_t>(T.eq_out.rows()));
+            for (Eigen::Index q = 0; q < T.eq_in.rows(); ++q)
+              eq_in_part[static_cast<std::size_t>(q)] = detail::row_ri_part(T.eq_in, q, p.data());
+            for (Eigen::Index q = 0; q < T.eq_out.rows(); ++q)
+              eq_out_part[static_cast<std::size_t>(q)] = detail::row_ri_part(T.eq_out, q, p.data());
+          }
           bool inside = true, hopeless = false;
           for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
-            inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
+            inside = detail::row_holds_from(T.eq_in, q, eq_in_part[static_cast<std::size_t>(q)], p.data() + mi);
           for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
-            hopeless = detail::row_holds(T.eq_out, q, p.data(), p.data() + mi);
+            hopeless = detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi);
           if (hopeless) continue;
         }
         if (!started) {

@@ -494,23 +494,46 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
 
 void DirectionRows::summarize() {
   const auto st = static_cast<std::size_t>(stride()), m = static_cast<std::size_t>(mi);
-  const std::size_t n = coef.size() / st;
+  const std::size_t n = coef.size() / st, w = 3 * m + 1;
   const std::size_t nb = (n + kBlock - 1) / kBlock;
-  blocks.assign(nb * (3 * m + 1), 0.0);
+  blocks.resize(nb * w);
   for (std::size_t k = 0; k < nb; ++k) {
-    double* b = blocks.data() + k * (3 * m + 1);
+    double* b = blocks.data() + k * w;
+    const double* c = coef.data() + k * kBlock * st;
+    for (std::size_t l = 0; l < m; ++l) {
+      b[l] = b[m + l] = c[l];
+      b[2 * m + l] = c[m + l];
+    }
+    b[3 * m] = c[2 * m];
     const std::size_t end = std::min(n, (k + 1) * kBlock);
-    for (std::size_t s = k * kBlock; s < end; ++s) {
-      const double* c = coef.data() + s * st;
-      const bool first = s == k * kBlock;
+    for (std::size_t s = k * kBlock + 1; s < end; ++s) {
+      c = coef.data() + s * st;
       for (std::size_t l = 0; l < m; ++l) {
-        b[l] = first ? c[l] : std::min(b[l], c[l]);
-        b[m + l] = first ? c[l] : std::max(b[m + l], c[l]);
-        b[2 * m + l] = first ? c[m + l] : std::min(b[2 * m + l], c[m + l]);
+        b[l] = std::min(b[l], c[l]);
+        b[m + l] = std::max(b[m + l], c[l]);
+        b[2 * m + l] = std::min(b[2 * m + l], c[m + l]);
       }
-      b[3 * m] = first ? c[2 * m] : std::min(b[3 * m], c[2 * m]);
+      b[3 * m] = std::min(b[3 * m], c[2 * m]);
     }
   }
+}
+
+double row_ri_part(const LinearRows& rows, Eigen::Index row, const double* ri) {
+  const double* c = rows.coef.data() + row * rows.coef.cols();
+  const Eigen::Index mi = rows.mi;
+  double s = 0.0;
+  const double* o = rows.ri_origin.data();
+  for (Eigen::Index l = 0; l < mi; ++l) s += c[l] * ri[l] + c[mi + l] * std::max(ri[l] - o[l], o[l] - ri[l]);
+  return s;
+}
+
+bool row_holds_from(const LinearRows& rows, Eigen::Index row, double ri_part, const double* rj) {
+  const double* c = rows.coef.data() + row * rows.coef.cols();
+  const Eigen::Index mi = rows.mi, mj = rows.mj;
+  double s = ri_part;
+  for (Eigen::Index l = 0; l < mj; ++l) s += c[2 * mi + l] * rj[l] + c[2 * mi + mj + l] * std::abs(rj[l]);
+  const double r = rows.rhs(row);
+  return rows.strict[static_cast<std::size_t>(row)] ? s < r : s <= r;
 }
 
 bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj) {

@@ -183,6 +183,10 @@ std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const Set
 
 /// Evaluates one row with upward rounding; r_i, r_j as raw pointers (sizes mi, mj).
 bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj);
+/// row_holds in two steps, for many r_j at one r_i: the sum of the r_i terms, then the row from
+/// it (the same sums in the same order as row_holds, so the same answers).
+double row_ri_part(const LinearRows& rows, Eigen::Index row, const double* ri);
+bool row_holds_from(const LinearRows& rows, Eigen::Index row, double ri_part, const double* rj);
 /// Row q of `rows` at sample s, the same way.
 bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const double* ri, const double* rj);
 
