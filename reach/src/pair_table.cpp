@@ -267,9 +267,39 @@ struct DirectionSource {
   const ModeTube* base = nullptr;
   Eigen::Index mi = 0;
   std::vector<std::shared_ptr<const DirectionRows>> operator()(bool segments, const std::vector<Eigen::VectorXd>& dirs) const {
-    if (!shared) return streamed_direction_rows(tube, base, segments, dirs, mi);
+    if (!shared && !base) return streamed_direction_rows(tube, nullptr, segments, dirs, mi);
+    if (!shared) return cached_streamed(segments, dirs);
     std::vector<std::shared_ptr<const DirectionRows>> out;
     for (const auto& a : dirs) out.push_back(cached_direction_rows(tube, *shared, segments, a, mi));
+    return out;
+  }
+  // A split table's tube serves every table whose rest part is the same (pair_table caches it):
+  // its streamed rows are kept in its cache, and the directions it lacks are streamed in one pass.
+  std::vector<std::shared_ptr<const DirectionRows>> cached_streamed(bool segments, const std::vector<Eigen::VectorXd>& dirs) const {
+    std::vector<std::shared_ptr<const DirectionRows>> out(dirs.size());
+    std::vector<Eigen::VectorXd> missing;
+    std::vector<std::size_t> where;
+    {
+      std::lock_guard<std::mutex> lock(tube.cache->mutex);
+      for (std::size_t q = 0; q < dirs.size(); ++q) {
+        auto it = tube.cache->directions.find({segments, std::vector<double>(dirs[q].data(), dirs[q].data() + dirs[q].size())});
+        if (it != tube.cache->directions.end()) {
+          out[q] = it->second;
+        } else {
+          missing.push_back(dirs[q]);
+          where.push_back(q);
+        }
+      }
+    }
+    if (missing.empty()) return out;
+    const auto made = streamed_direction_rows(tube, base, segments, missing, mi);
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    for (std::size_t u = 0; u < made.size(); ++u) {
+      const Eigen::VectorXd& a = missing[u];
+      out[where[u]] =
+          tube.cache->directions.emplace(std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size())), made[u])
+              .first->second;
+    }
     return out;
   }
 };
@@ -937,8 +967,34 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   std::string note;
   if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
                                to.references.upper(), note)) {
-    // Its tube differs from this one in the initial set only: the same maps.
-    table = build(from, to, with_initial_base(tube, from, *rest), true, nullptr, &tube);
+    // Its tube differs from this one in the initial set only: the same maps. Targets whose rest
+    // parts are equal (many, in a large library) share that tube, its rows and its X_i rows.
+    std::uint64_t h = 1469598103934665603ULL;
+    mix_set(h, *rest);
+    const std::string rest_key = fmt::format("{}|{:016x}", fingerprint(from), h);
+    std::shared_ptr<const ModeTube> part;
+    {
+      std::lock_guard<std::mutex> lock(tube.cache->mutex);
+      auto it = tube.cache->split_tubes.find(rest_key);
+      if (it != tube.cache->split_tubes.end()) part = it->second;
+    }
+    if (!part) {
+      auto made = std::make_shared<const ModeTube>(with_initial_base(tube, from, *rest));
+      std::lock_guard<std::mutex> lock(tube.cache->mutex);
+      part = tube.cache->split_tubes.emplace(rest_key, std::move(made)).first->second;
+    }
+    const std::string x_key = std::to_string(to.reference_dim());
+    std::shared_ptr<const XRows> known_x;
+    {
+      std::lock_guard<std::mutex> lock(part->cache->mutex);
+      auto it = part->cache->x_rows.find(x_key);
+      if (it != part->cache->x_rows.end()) known_x = it->second;
+    }
+    table = build(from, to, *part, true, known_x, &tube);
+    {
+      std::lock_guard<std::mutex> lock(part->cache->mutex);
+      part->cache->x_rows.emplace(x_key, table->x);
+    }
     table->split = true;
     table->split_note = std::move(note);
   } else {

@@ -158,6 +158,8 @@ struct TubeCache {
   // The direction rows of the point sets (false) or segment sets (true) in a direction: every
   // target with a row in that direction (the faces of boxes, the 32-gons of equal balls) reads them.
   std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const DirectionRows>> directions;
+  // The tubes of split tables, by fingerprint(from) | the rest part's fingerprint (pair_table).
+  std::map<std::string, std::shared_ptr<const ModeTube>> split_tubes;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
 };
