@@ -1,5 +1,7 @@
 // The reach tube of one mode. Representation and soundness argument: docs/reach.md, "Tubes".
 #include <switchyard/reach/mode_tube.hpp>
+
+#include "set_stream.hpp"
 #include <switchyard/sets/small_product.hpp>
 
 #include <algorithm>
@@ -410,6 +412,77 @@ Zonotope ModeTube::segment_set(std::size_t sample) const {
   Zonotope z(std::move(c), std::move(G));
   return z;
 }
+
+namespace detail {
+
+namespace {
+// abs_mul into r (resized): the same loops, without the allocation.
+void abs_mul_into(const Eigen::Ref<const Eigen::MatrixXd>& M, const Eigen::VectorXd& v, Eigen::VectorXd& r) {
+  RoundUpward up;
+  r.setZero(M.rows());
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i) r(i) += std::abs(M(i, j)) * v(j);
+}
+}  // namespace
+
+SetStream::SetStream(const ModeTube& tube, bool segments)
+    : tube_(tube),
+      segments_(segments),
+      y0abs_(abs_hull(tube.y0_center, tube.y0_generators)),
+      z_(Eigen::VectorXd(), Eigen::MatrixXd(), ::switchyard::detail::Unchecked{}) {}
+
+const Zonotope& SetStream::at(std::size_t s) {
+  const ModeTube& t = tube_;
+  const Eigen::Index k = t.k, g0 = t.y0_generators.cols();
+  const Eigen::Index gv = s == 0 ? 0 : k;  // V(t_0) = {0}
+  auto [c, G] = std::move(z_).take();  // the last sample's storage
+  if (!segments_) {
+    if (s >= t.phi_mid.size()) throw std::out_of_range("SetStream: no such sample");
+    const ModeTube::PhiView P = t.phi(s);
+    // As point_set: c = center_offset + P.mid y0_center + v_center (the product first).
+    prod_.noalias() = P.mid * t.y0_center;
+    c = t.center_offset + prod_ + t.v_center[s];
+    G.resize(k, g0 + gv + k);
+    G.leftCols(g0).noalias() = P.mid * t.y0_generators;
+    if (gv > 0) G.middleCols(g0, gv) = t.v_box[s].asDiagonal();
+    abs_mul_into(P.rad, y0abs_, box_);
+    abs_mul_into(P.mid, y0abs_, mag_);
+    {
+      RoundUpward up;
+      box_ += mag_ * (2.0 * gamma_n(k + 2)) + (t.center_offset.cwiseAbs() + t.v_center[s].cwiseAbs()) * (2.0 * gamma_n(2)) +
+              t.center_offset_err;
+      box_.array() += underflow_pad(k);
+    }
+    G.rightCols(k) = box_.asDiagonal();
+  } else {
+    if (s + 1 >= t.phi_mid.size()) throw std::out_of_range("SetStream: no segment after the last sample");
+    const ModeTube::PhiView P0 = t.phi(s), P1 = t.phi(s + 1);
+    pm_ = 0.5 * (P0.mid + P1.mid);
+    pd_ = 0.5 * (P1.mid - P0.mid);
+    prod_.noalias() = pm_ * t.y0_center;
+    c = t.center_offset + prod_ + t.v_center[s];
+    G.resize(k, 2 * g0 + 1 + gv + k);
+    G.leftCols(g0).noalias() = pm_ * t.y0_generators;
+    G.col(g0).noalias() = pd_ * t.y0_center;
+    G.middleCols(g0 + 1, g0).noalias() = pd_ * t.y0_generators;
+    if (gv > 0) G.middleCols(2 * g0 + 1, gv) = t.v_box[s].asDiagonal();
+    abs_mul_into(t.phi_seg_extra[s], y0abs_, box_);
+    abs_mul_into(P0.mid, y0abs_, mag_);
+    abs_mul_into(P1.mid, y0abs_, mag1_);
+    mag_ += mag1_;  // (round to nearest, as segment_set adds them)
+    {
+      RoundUpward up;
+      box_ += t.v_seg_extra[s] + mag_ * (2.0 * gamma_n(k + 2)) +
+              (t.center_offset.cwiseAbs() + t.v_center[s].cwiseAbs()) * (2.0 * gamma_n(2)) + t.center_offset_err;
+      box_.array() += underflow_pad(k);
+    }
+    G.rightCols(k) = box_.asDiagonal();
+  }
+  z_ = Zonotope(std::move(c), std::move(G));
+  return z_;
+}
+
+}  // namespace detail
 
 MatrixEnclosure ModeTube::segment_map(std::size_t sample) const {
   if (sample + 1 >= phi_mid.size()) throw std::out_of_range("ModeTube::segment_map: no segment after the last sample");

@@ -13,6 +13,7 @@
 #include <switchyard/sets.hpp>
 
 #include "internal.hpp"
+#include "set_stream.hpp"
 
 namespace switchyard::reach::detail {
 namespace {
@@ -246,8 +247,9 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
     }
   }
   std::optional<MatrixEnclosure> Mloc;
+  SetStream sets(tube, segments);
   for (std::size_t s = 0; s < count && !dirs.empty(); ++s) {
-    const Zonotope Z = segments ? tube.segment_set(s) : tube.point_set(s);
+    const Zonotope& Z = sets.at(s);
     if (!base) Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
     for (std::size_t q = 0; q < dirs.size(); ++q) {
       double* c = out[q]->coef.data() + static_cast<Eigen::Index>(s) * (2 * mi + 1);

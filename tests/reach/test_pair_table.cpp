@@ -5,6 +5,7 @@
 #include <random>
 
 #include "../../reach/src/pair_table.hpp"
+#include "../../reach/src/set_stream.hpp"
 #include "helpers.hpp"
 
 using namespace reach_test;
@@ -98,4 +99,33 @@ TEST_CASE("pair table: the shared axis path gives the general path's rows bit fo
       check_same(general->x->rows, axis->x->rows);
       check_same(general->out, axis->out);
     }
+}
+
+TEST_CASE("SetStream gives the tube's point and segment sets bit for bit") {
+  const SetpointMode fixed = coupled_mode("fixed", 1, false, Box(vec({-1.0, -1.0}), vec({1.0, 1.0})));
+  const SetpointMode moving = coupled_mode("moving", 2, true, Box(vec({-2.0, -0.5}), vec({2.0, 1.5})));
+  TubeOptions o;
+  o.step = 0.05;
+  o.horizon = 10.0;
+  for (const SetpointMode* m : {&fixed, &moving}) {
+    CAPTURE(m->name);
+    const ModeTube tube = mode_tube(*m, o);
+    REQUIRE(tube.size() > 20);
+    reach::detail::SetStream points(tube, false), segments(tube, true);
+    for (std::size_t s = 0; s < tube.size(); ++s) {
+      CAPTURE(s);
+      const Zonotope expect = tube.point_set(s);
+      const Zonotope& got = points.at(s);
+      CHECK(got.center() == expect.center());
+      CHECK(got.generators() == expect.generators());
+      if (s + 1 < tube.size()) {
+        const Zonotope e2 = tube.segment_set(s);
+        const Zonotope& g2 = segments.at(s);
+        CHECK(g2.center() == e2.center());
+        CHECK(g2.generators() == e2.generators());
+      }
+    }
+    CHECK_THROWS_AS(points.at(tube.size()), std::out_of_range);
+    CHECK_THROWS_AS(segments.at(tube.size() - 1), std::out_of_range);
+  }
 }
