@@ -52,11 +52,10 @@ std::optional<Interval> affine_over_box(double c0, const Eigen::Ref<const Eigen:
 }
 }  // namespace
 
-std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, const SetpointMode& to,
-                                                   const ModeTube& tube, const PairTable& table,
-                                                   const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi,
-                                                   const Eigen::VectorXd& rj_lo, const Eigen::VectorXd& rj_hi) {
-  if (!tube.zero_disturbance_admissible) return std::nullopt;
+namespace {
+// x*(r_i) − shift r_i ∈ base_i for every r_i of the box (the first half of the witness; it
+// does not involve the target).
+bool equilibrium_in_base(const SetpointMode& from, const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi) {
   const Eigen::Index n = from.state_dim();
   const auto tp = tracked_position(from);
   // x*(r_i) − shift r_i ∈ base_i for every r_i of the box: an interval box inside the ProductSet.
@@ -70,22 +69,50 @@ std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, con
     for (Eigen::Index l = 0; l < ri_lo.size(); ++l) {
       const Interval coef = Interval(from.equilibrium_map(c, l)) - Interval(from.initial_shift(c, l));
       if (boost::numeric::lower(coef) == 0.0 && boost::numeric::upper(coef) == 0.0) continue;
-      if (!std::isfinite(ri_lo(l)) || !std::isfinite(ri_hi(l))) return std::nullopt;
+      if (!std::isfinite(ri_lo(l)) || !std::isfinite(ri_hi(l))) return false;
       w += coef * Interval(ri_lo(l), ri_hi(l));
     }
     lo(c) = boost::numeric::lower(w);
     hi(c) = boost::numeric::upper(w);
   }
+  Eigen::VectorXd mid = 0.5 * (lo + hi);
+  Eigen::VectorXd rad(n);
   {
-    Eigen::VectorXd mid = 0.5 * (lo + hi);
-    Eigen::VectorXd rad(n);
-    {
-      RoundUpward up;
-      rad = (hi - mid).cwiseMax(mid - lo);
-    }
-    const Zonotope pt(mid, rad.asDiagonal().toDenseMatrix());
-    if (!contains(from.initial_base, pt).holds()) return std::nullopt;
+    RoundUpward up;
+    rad = (hi - mid).cwiseMax(mid - lo);
   }
+  const Zonotope pt(mid, rad.asDiagonal().toDenseMatrix());
+  return contains(from.initial_base, pt).holds();
+}
+}  // namespace
+
+std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, const SetpointMode& to,
+                                                   const ModeTube& tube, const PairTable& table,
+                                                   const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi,
+                                                   const Eigen::VectorXd& rj_lo, const Eigen::VectorXd& rj_hi) {
+  if (!tube.zero_disturbance_admissible) return std::nullopt;
+  // The same r_i box comes back for every target of a graph build: its answer is kept in the
+  // tube's cache, by the content of `from` and the box.
+  const std::pair<std::string, std::vector<double>> key{
+      fingerprint(from), [&] {
+        std::vector<double> v(ri_lo.data(), ri_lo.data() + ri_lo.size());
+        v.insert(v.end(), ri_hi.data(), ri_hi.data() + ri_hi.size());
+        return v;
+      }()};
+  std::optional<bool> in_base;
+  if (tube.cache) {
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    auto it = tube.cache->equilibrium_in_base.find(key);
+    if (it != tube.cache->equilibrium_in_base.end()) in_base = it->second;
+  }
+  if (!in_base) {
+    in_base = equilibrium_in_base(from, ri_lo, ri_hi);
+    if (tube.cache) {
+      std::lock_guard<std::mutex> lock(tube.cache->mutex);
+      tube.cache->equilibrium_in_base.emplace(std::move(key), *in_base);
+    }
+  }
+  if (!*in_base) return std::nullopt;
   // x*_T(r_i) outside the closure of S_j(r_j): some outer row a·x_T + ar·r_j > b, in intervals.
   const Eigen::Index k = tube.k;
   for (std::size_t q = 0; q < table.out_a.size(); ++q) {

@@ -61,6 +61,8 @@ void mix_set(std::uint64_t& h, const ProductSet& s) {
         e.set);
   }
 }
+}  // namespace
+
 std::string fingerprint(const SetpointMode& m) {
   std::uint64_t h = 1469598103934665603ULL;
   for (char c : m.name) mix(h, static_cast<std::uint64_t>(static_cast<unsigned char>(c)));
@@ -72,6 +74,8 @@ std::string fingerprint(const SetpointMode& m) {
   mix_set(h, m.constraints);
   return fmt::format("{}#{:016x}", m.name, h);
 }
+
+namespace {
 
 // Upper bound of |v|ᵀ|M| (as a vector over M's columns).
 Eigen::VectorXd abs_t_mul(const Eigen::MatrixXd& M, const Eigen::VectorXd& v) {

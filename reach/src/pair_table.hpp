@@ -158,11 +158,16 @@ struct TubeCache {
   // The direction rows of the point sets (false) or segment sets (true) in a direction: every
   // target with a row in that direction (the faces of boxes, the 32-gons of equal balls) reads them.
   std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const DirectionRows>> directions;
+  // Whether x*(r_i) lies in S_i for every r_i of a box [lo, hi] (equilibrium_witness_box).
+  std::map<std::pair<std::string, std::vector<double>>, bool> equilibrium_in_base;
   // The tubes of split tables, by fingerprint(from) | the rest part's fingerprint (pair_table).
   std::map<std::string, std::shared_ptr<const ModeTube>> split_tubes;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
 };
+
+/// A content fingerprint of a mode (cache keys): its name and every number a table depends on.
+std::string fingerprint(const SetpointMode& m);
 
 /// The tube's AxisSamples (computed on first use; thread-safe).
 const AxisSamples& axis_samples(const ModeTube& tube);
