@@ -761,8 +761,13 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     // 2c. Every pair inconsistent: one initial state leaves X_i before it can enter S_j. Tried
     //     after the grid: a pair with a proven consistent grid point has no such witness, and
     //     the witness search costs as much as the grid.
-    if (auto ew = detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper(), 0,
-                                           detail::kExitScanSamples)) {
+    // A witness leaves X_i within the tube's samples; when the tube shows X_i on all of them
+    //     for the whole R_i (XRows::whole), no trajectory from S_i leaves it there, so the search
+    //     would find none and is not run.
+    const bool x_shown_throughout = T.samples > 0 && T.x->whole + 1 >= T.samples;
+    if (auto ew = x_shown_throughout ? std::nullopt
+                                     : detail::exit_witness_box(from, to, tube, T, Ri.lower(), Ri.upper(), Rj.lower(),
+                                                                Rj.upper(), 0, detail::kExitScanSamples)) {
       pa.verdict = Consistency::NotConsistent;
       pa.shape = ProductShape::Empty;
       pa.witness = ew->x0;

@@ -210,7 +210,7 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
     }
     finish_sample(c, mi, sup, tube.reference_origin);
   }
-  D->summarize();
+  if (!segments) D->summarize();  // (only the entry rows, of point sets, are scanned by blocks)
   return D;
 }
 
@@ -261,7 +261,8 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
       finish_sample(c, mi, support_upper(Z, dirs[q]), tube.reference_origin);
     }
   }
-  for (auto& D : out) D->summarize();
+  if (!segments)
+    for (auto& D : out) D->summarize();
   return {out.begin(), out.end()};
 }
 

@@ -46,7 +46,8 @@ struct DirectionRows {
   std::vector<double> coef;
   /// Per block of kBlock samples (samples [k kBlock, (k+1) kBlock), the last one shorter):
   /// [min α (mi) | max α (mi) | min d (mi) | min κ] over the block, so that a scan can pass a
-  /// whole block in which a row provably fails (summarize() fills it from coef).
+  /// whole block in which a row provably fails (summarize() fills it from coef; only the rows
+  /// of point sets, the entry rows, have it).
   std::vector<double> blocks;
   Eigen::Index stride() const { return 2 * mi + 1; }
   const double* at(std::size_t s) const { return coef.data() + static_cast<Eigen::Index>(s) * stride(); }
