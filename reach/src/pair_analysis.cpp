@@ -671,7 +671,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     // same answers as scan_point). The consistent points are kept in grid order.
     std::vector<std::pair<std::size_t, Eigen::VectorXd>> found;
     detail::EntryScanner scanner(T);
-    std::vector<double> eq_in_part, eq_out_part;
+    std::vector<double> eq_out_part;
+    bool eq_inside = false;
+    Eigen::Index eq_first = 0;
     for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
       bool started = false;
       for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
@@ -685,18 +687,23 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         // (the table's precomputed rows of the equilibrium witness, evaluated upward).
         if (T.eq_fast) {
           if (rj_idx == 0) {  // the rows' r_i terms, once per r_i
-            eq_in_part.resize(static_cast<std::size_t>(T.eq_in.rows()));
             eq_out_part.resize(static_cast<std::size_t>(T.eq_out.rows()));
-            for (Eigen::Index q = 0; q < T.eq_in.rows(); ++q)
-              eq_in_part[static_cast<std::size_t>(q)] = detail::row_ri_part(T.eq_in, q, p.data());
             for (Eigen::Index q = 0; q < T.eq_out.rows(); ++q)
               eq_out_part[static_cast<std::size_t>(q)] = detail::row_ri_part(T.eq_out, q, p.data());
+            // The rows of eq_in have no r_j terms (x*(r_i) in S_i): one verdict per r_i.
+            eq_inside = true;
+            for (Eigen::Index q = 0; q < T.eq_in.rows() && eq_inside; ++q)
+              eq_inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
           }
-          bool inside = true, hopeless = false;
-          for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
-            inside = detail::row_holds_from(T.eq_in, q, eq_in_part[static_cast<std::size_t>(q)], p.data() + mi);
-          for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !hopeless; ++q)
-            hopeless = detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi);
+          // Any row of eq_out shows it; the one that did last is tried first.
+          bool hopeless = eq_inside && T.eq_out.rows() > 0 &&
+                          detail::row_holds_from(T.eq_out, eq_first, eq_out_part[static_cast<std::size_t>(eq_first)], p.data() + mi);
+          for (Eigen::Index q = 0; q < T.eq_out.rows() && eq_inside && !hopeless; ++q)
+            if (q != eq_first &&
+                detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi)) {
+              hopeless = true;
+              eq_first = q;
+            }
           if (hopeless) continue;
         }
         if (!started) {
