@@ -244,10 +244,40 @@ inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
 }
 }  // namespace
 
+namespace {
+// The coordinate m when d = ±e_m (every other entry zero), else −1.
+Eigen::Index unit_axis(const Eigen::Ref<const Eigen::VectorXd>& d) {
+  Eigen::Index m = -1;
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (d(i) == 0.0) continue;
+    if (m >= 0 || (d(i) != 1.0 && d(i) != -1.0)) return -1;
+    m = i;
+  }
+  return m;
+}
+}  // namespace
+
 double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
   const Eigen::Index n = z.dim();
   RoundUpward up;
+  // Along an axis (the faces of boxes: most supports of a reach analysis), every term of the
+  // general sums below but one per column is an exact zero, and the one is ±g_m exactly: the
+  // same sums without them, in the kernel's order (four column lanes, ((0 + 1) + (2 + 3)), then
+  // the remaining columns one by one), give the same bits in a fraction of the time.
+  if (const Eigen::Index m = unit_axis(d); m >= 0) {
+    const double* G = z.generators().data();
+    const Eigen::Index cols = z.num_generators();
+    double t[4] = {};
+    Eigen::Index j = 0;
+    for (; j + 4 <= cols; j += 4)
+      for (int c = 0; c < 4; ++c) t[c] += std::abs(G[(j + c) * n + m]);
+    double total = (t[0] + t[1]) + (t[2] + t[3]);
+    for (; j < cols; ++j) total += std::abs(G[j * n + m]);
+    double s = d(m) * z.center()(m) + total;
+    opaque(s);
+    return s;
+  }
   // |d . g| <= max(up(d . g), up(-d . g)) per column, summed upward (kernels::abs_dot_sum_upper).
   double s = dot_bounds(d.data(), z.center().data(), n).up +
              detail::kernels::abs_dot_sum_upper(z.generators().data(), n, z.num_generators(), d.data());

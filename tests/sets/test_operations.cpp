@@ -195,3 +195,34 @@ TEST_CASE("to_zonotope and halfspaces of a box") {
   CHECK(h.b() == vec({1, 0, 3}));
   CHECK_THROWS_AS(to_zonotope(Box(vec({0, -inf}), vec({1, 3}))), std::invalid_argument);
 }
+
+TEST_CASE("support_upper along an axis: the same bits as the general path, and an upper bound") {
+  // ±e_m takes a fast path; ±2 e_m takes the general kernels, and scaling by 2 is exact in
+  // every product and sum, so the two must agree bit for bit (times 2).
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (Eigen::Index n : {1, 2, 3, 4, 5, 7, 8, 9})
+    for (Eigen::Index m : {0, 1, 3, 4, 5, 9, 17}) {
+      VectorXd c(n);
+      MatrixXd G(n, m);
+      for (Eigen::Index i = 0; i < n; ++i) c(i) = u(gen);
+      for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(gen);
+      const Zonotope z(c, G);
+      for (Eigen::Index k = 0; k < n; ++k)
+        for (double sign : {1.0, -1.0}) {
+          CAPTURE(n);
+          CAPTURE(m);
+          CAPTURE(k);
+          VectorXd e = VectorXd::Zero(n), e2 = VectorXd::Zero(n);
+          e(k) = sign;
+          e2(k) = 2.0 * sign;
+          const double fast = support_upper(z, e);
+          CHECK(2.0 * fast == support_upper(z, e2));
+          long double exact = static_cast<long double>(sign) * c(k);
+          for (Eigen::Index j = 0; j < m; ++j) exact += std::abs(static_cast<long double>(G(k, j)));
+          // (the long double sum carries an error of ~1e-19 relative)
+          CHECK(static_cast<long double>(fast) >= exact - 1e-17L * (1.0L + std::abs(exact)));
+          CHECK(static_cast<long double>(fast) <= exact + 1e-12L);
+        }
+    }
+}
