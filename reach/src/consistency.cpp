@@ -38,21 +38,6 @@ void check_reference(const SetpointMode& mode, const Eigen::VectorXd& r, const c
 }
 
 namespace {
-// Σ_l coef_l · r_l over the box [lo, hi], in intervals; zero coefficients skipped (so
-// unbounded coordinates the expression does not depend on are fine). nullopt when unbounded.
-std::optional<Interval> affine_over_box(double c0, const Eigen::Ref<const Eigen::RowVectorXd>& coef,
-                                        const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
-  Interval s(c0);
-  for (Eigen::Index l = 0; l < coef.size(); ++l) {
-    if (coef(l) == 0.0) continue;
-    if (!std::isfinite(lo(l)) || !std::isfinite(hi(l))) return std::nullopt;
-    s += Interval(coef(l)) * Interval(lo(l), hi(l));
-  }
-  return s;
-}
-}  // namespace
-
-namespace {
 // x*(r_i) − shift r_i ∈ base_i for every r_i of the box (the first half of the witness; it
 // does not involve the target).
 bool equilibrium_in_base(const SetpointMode& from, const Eigen::VectorXd& ri_lo, const Eigen::VectorXd& ri_hi) {
@@ -114,22 +99,48 @@ std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, con
   }
   if (!*in_base) return std::nullopt;
   // x*_T(r_i) outside the closure of S_j(r_j): some outer row a·x_T + ar·r_j > b, in intervals.
+  // Only lower bounds are needed: the interval sums of affine_over_box, written out in one
+  // downward-rounding scope (upper ends as −lower(−x)), the same operations in the same order as
+  // boost's interval arithmetic, without its mode switch per operation (this runs for every pair
+  // of a graph build).
   const Eigen::Index k = tube.k;
+  RoundDownward down;
+  // [lower, upper] of c0 + coef·r over the box; false when a coordinate it uses is unbounded.
+  auto affine = [](double c0, const Eigen::Ref<const Eigen::RowVectorXd>& coef, const Eigen::VectorXd& lo,
+                   const Eigen::VectorXd& hi, double& low, double& up) {
+    double l = c0, nu = -c0;  // nu = −(upper)
+    for (Eigen::Index j = 0; j < coef.size(); ++j) {
+      const double m = coef(j);
+      if (m == 0.0) continue;
+      if (!std::isfinite(lo(j)) || !std::isfinite(hi(j))) return false;
+      l += m >= 0 ? m * lo(j) : m * hi(j);
+      nu += m >= 0 ? (-m) * hi(j) : (-m) * lo(j);
+    }
+    low = l;
+    up = -nu;
+    return true;
+  };
+  std::vector<double> x_low(static_cast<std::size_t>(k)), x_up(static_cast<std::size_t>(k));
+  std::vector<char> x_ok(static_cast<std::size_t>(k));
+  for (Eigen::Index a = 0; a < k; ++a) {
+    const Eigen::Index c = from.tracked[static_cast<std::size_t>(a)];
+    const auto u = static_cast<std::size_t>(a);
+    x_ok[u] = affine(from.equilibrium_offset(c), from.equilibrium_map.row(c), ri_lo, ri_hi, x_low[u], x_up[u]);
+  }
   for (std::size_t q = 0; q < table.out_a.size(); ++q) {
-    Interval s(0.0);
+    double s = 0.0;
     bool ok = true;
     for (Eigen::Index a = 0; a < k && ok; ++a) {
       const double coef = table.out_a[q](a);
       if (coef == 0.0) continue;
-      const Eigen::Index c = from.tracked[static_cast<std::size_t>(a)];
-      auto xc = affine_over_box(from.equilibrium_offset(c), from.equilibrium_map.row(c), ri_lo, ri_hi);
-      if (!xc) ok = false; else s += Interval(coef) * *xc;
+      const auto u = static_cast<std::size_t>(a);
+      if (!x_ok[u]) ok = false; else s += coef >= 0 ? coef * x_low[u] : coef * x_up[u];
     }
     if (!ok) continue;
-    auto sj = affine_over_box(0.0, table.out_ar[q].transpose(), rj_lo, rj_hi);
-    if (!sj) continue;
-    s += *sj;
-    if (boost::numeric::lower(s) > table.out_b[q]) {
+    double sj_low = 0.0, sj_up = 0.0;
+    if (!affine(0.0, table.out_ar[q].transpose(), rj_lo, rj_hi, sj_low, sj_up)) continue;
+    s += sj_low;
+    if (s > table.out_b[q]) {
       return fmt::format(
           "the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, its trajectory stays there "
           "forever; it lies outside the closure of S_{1}(r_{1}) (outer row {2})",
