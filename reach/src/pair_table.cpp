@@ -772,6 +772,26 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     const double b = t_.in.b(q);
     return t_.in.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
   };
+  // `entered` asks for some entry sample, not the first: the one found last (the pairs of a grid
+  // enter at similar times) and the last sample (where the tube has settled) are tried first.
+  auto enters_at = [&](std::size_t s) {
+    if (s >= K || t_.times[s] > horizon) return false;
+    const std::size_t need = std::max<std::size_t>(s, 1);
+    if (need > K - 1 || need > x_fail_ || !t_.time_ok[s]) return false;
+    const Eigen::Index mi = t_.mi;
+    const double* f = ri_terms_.data();
+    for (Eigen::Index q = 0; q < n; ++q) {  // as fill_to and holds compute them
+      const double* c = t_.in.tube(s, q);
+      double v = 0.0;
+      for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * f[l] + c[mi + l] * f[mi + l];
+      v += c[2 * mi];
+      v = v + target_[static_cast<std::size_t>(q)];
+      const double b = t_.in.b(q);
+      if (!(t_.in.strict[static_cast<std::size_t>(q)] ? v < b : v <= b)) return false;
+    }
+    return true;
+  };
+  if (K > 0 && ((hint_ < K && enters_at(hint_)) || enters_at(K - 1))) return true;
   auto block_fails = [&](std::size_t k, Eigen::Index q) {
     return block_low_[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] > fail_above_[static_cast<std::size_t>(q)];
   };
@@ -802,7 +822,10 @@ bool EntryScanner::entered(const double* rj, double horizon) {
         all = false;
         first_in_ = q;
       }
-    if (all) return true;
+    if (all) {
+      hint_ = s;
+      return true;
+    }
   }
   return false;
 }

@@ -245,6 +245,7 @@ class EntryScanner {
   std::vector<double> target_;    // per row q at the current r_j
   std::vector<double> fail_above_;  // per row q: a block whose lower bound exceeds this fails the row
   std::size_t filled_ = 0, blocks_ = 0, x_fail_ = 0;
+  std::size_t hint_ = static_cast<std::size_t>(-1);  // the last entry sample found
   Eigen::Index first_in_ = 0;
 };
 
