@@ -931,15 +931,8 @@ const AxisSamples& axis_samples(const ModeTube& tube) {
     ax->seg_lo.resize(k, std::max<Eigen::Index>(Kc - 1, 0));
     ax->point_map.reserve(K);
     ax->seg_map.reserve(K);
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(k);
     auto fill = [&](const Zonotope& Z, Eigen::MatrixXd& hi, Eigen::MatrixXd& lo, Eigen::Index col) {
-      for (Eigen::Index m = 0; m < k; ++m) {
-        e(m) = 1.0;
-        hi(m, col) = support_upper(Z, e);
-        e(m) = -1.0;
-        lo(m, col) = support_upper(Z, e);
-        e(m) = 0.0;
-      }
+      axis_supports_upper(Z, hi.col(col).data(), lo.col(col).data());  // support_upper(Z, ±e_m)
     };
     ax->point_sets.reserve(K);
     ax->seg_sets.reserve(K);

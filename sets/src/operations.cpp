@@ -285,6 +285,39 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   return s;
 }
 
+void axis_supports_upper(const Zonotope& z, double* upper, double* lower_neg) {
+  const Eigen::Index n = z.dim(), cols = z.num_generators();
+  const double* G = z.generators().data();
+  RoundUpward up;
+  // support_upper's axis sums for all rows at once: lanes by column (j mod 4) over whole blocks
+  // of four columns, ((0 + 1) + (2 + 3)), then the remaining columns one by one.
+  constexpr Eigen::Index kRows = 16;
+  for (Eigen::Index m0 = 0; m0 < n; m0 += kRows) {
+    const Eigen::Index rows = std::min(kRows, n - m0);
+    double t[kRows][4] = {};
+    Eigen::Index j = 0;
+    for (; j + 4 <= cols; j += 4)
+      for (int c = 0; c < 4; ++c) {
+        const double* g = G + (j + c) * n + m0;
+        for (Eigen::Index r = 0; r < rows; ++r) t[r][c] += std::abs(g[r]);
+      }
+    double total[kRows];
+    for (Eigen::Index r = 0; r < rows; ++r) total[r] = (t[r][0] + t[r][1]) + (t[r][2] + t[r][3]);
+    for (; j < cols; ++j) {
+      const double* g = G + j * n + m0;
+      for (Eigen::Index r = 0; r < rows; ++r) total[r] += std::abs(g[r]);
+    }
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const double c = z.center()(m0 + r);
+      double hi = c + total[r], lo = (-c) + total[r];
+      opaque(hi);
+      opaque(lo);
+      upper[m0 + r] = hi;
+      lower_neg[m0 + r] = lo;
+    }
+  }
+}
+
 double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_lower(Zonotope, d)");
   const Eigen::Index n = z.dim();

@@ -201,13 +201,19 @@ TEST_CASE("support_upper along an axis: the same bits as the general path, and a
   // every product and sum, so the two must agree bit for bit (times 2).
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
-  for (Eigen::Index n : {1, 2, 3, 4, 5, 7, 8, 9})
+  for (Eigen::Index n : {1, 2, 3, 4, 5, 7, 8, 9, 17})
     for (Eigen::Index m : {0, 1, 3, 4, 5, 9, 17}) {
       VectorXd c(n);
       MatrixXd G(n, m);
       for (Eigen::Index i = 0; i < n; ++i) c(i) = u(gen);
       for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(gen);
       const Zonotope z(c, G);
+      std::vector<double> hi(static_cast<std::size_t>(n)), lo(static_cast<std::size_t>(n));
+      axis_supports_upper(z, hi.data(), lo.data());
+      for (Eigen::Index k = 0; k < n; ++k) {
+        CHECK(hi[static_cast<std::size_t>(k)] == support_upper(z, VectorXd::Unit(n, k)));
+        CHECK(lo[static_cast<std::size_t>(k)] == support_upper(z, -VectorXd::Unit(n, k)));
+      }
       for (Eigen::Index k = 0; k < n; ++k)
         for (double sign : {1.0, -1.0}) {
           CAPTURE(n);

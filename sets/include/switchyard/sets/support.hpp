@@ -14,6 +14,10 @@ namespace switchyard {
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
 /// An upper bound of h_Z(d) in exact arithmetic (computed with upward rounding).
 double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// support_upper(z, e_m) into upper(m) and support_upper(z, −e_m) into lower_neg(m), for every
+/// coordinate m, in one pass over the generators (the same values: the interval hull's ends,
+/// [−lower_neg, upper], rounded outward). upper and lower_neg must have z.dim() entries.
+void axis_supports_upper(const Zonotope& z, double* upper, double* lower_neg);
 /// A lower bound of h_Z(d) in exact arithmetic.
 double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
 /// A point of Z where d . x = h_Z(d): c + sum_j sign(d . g_j) g_j (ties take +1).
