@@ -682,6 +682,25 @@ bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const dou
   return rows.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
 }
 
+namespace {
+struct ScannerStorage {
+  std::vector<double> tube, block_low;
+  bool in_use = false;
+};
+ScannerStorage& scanner_storage() {
+  thread_local ScannerStorage s;
+  return s;
+}
+}  // namespace
+
+EntryScanner::EntryScanner(const PairTable& t)
+    : t_(t), tube_(scanner_storage().tube), block_low_(scanner_storage().block_low) {
+  if (scanner_storage().in_use) throw std::logic_error("EntryScanner: one per thread at a time");
+  scanner_storage().in_use = true;
+}
+
+EntryScanner::~EntryScanner() { scanner_storage().in_use = false; }
+
 void EntryScanner::reset(const double* ri, std::size_t x_fail) {
   const Eigen::Index mi = t_.mi;
   const double* o = t_.in.ri_origin.size() ? t_.in.ri_origin.data() : nullptr;

@@ -227,7 +227,13 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
 /// per sample, as scan_point computes them, and serve every r_j. Upward rounding, as scan_point.
 class EntryScanner {
  public:
-  explicit EntryScanner(const PairTable& t) : t_(t) {}
+  /// The per-sample terms live in storage kept by the thread between scanners (thousands of
+  /// samples times the rows: zeroing it per pair cost more than the scans), so a thread holds
+  /// one EntryScanner at a time (std::logic_error otherwise).
+  explicit EntryScanner(const PairTable& t);
+  ~EntryScanner();
+  EntryScanner(const EntryScanner&) = delete;
+  EntryScanner& operator=(const EntryScanner&) = delete;
   /// Starts a new r_i (size mi), for which X_i is shown on segments [0, x_fail).
   void reset(const double* ri, std::size_t x_fail);
   /// Whether the pair (r_i, rj) enters S_j by the horizon (scan_point(...).entered).
@@ -240,8 +246,8 @@ class EntryScanner {
   std::vector<double> ri_;        // r_i
   std::vector<double> ri_terms_;  // [r_i | |r_i − r0|]
   std::vector<double> abs_low_;   // lower bounds of |r_i − r0|
-  std::vector<double> tube_;      // [s * n_in + q]: Σ tube terms + κ of row q at sample s
-  std::vector<double> block_low_; // [k * n_in + q]: a lower bound of the exact value of that over block k
+  std::vector<double>& tube_;      // [s * n_in + q]: Σ tube terms + κ of row q at sample s
+  std::vector<double>& block_low_; // [k * n_in + q]: a lower bound of the exact value of that over block k
   std::vector<double> target_;    // per row q at the current r_j
   std::vector<double> fail_above_;  // per row q: a block whose lower bound exceeds this fails the row
   std::size_t filled_ = 0, blocks_ = 0, x_fail_ = 0;
