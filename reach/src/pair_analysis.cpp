@@ -446,7 +446,7 @@ double term_min(double c, double d, double lo, double hi, double o) {
   return std::min({at(lo), at(hi), at(std::clamp(o, lo, hi))});
 }
 
-// Whether some point of the (finite) box b might be consistent: a necessary condition, each
+// Whether some point of the (finite) box b, inside R_i, might be consistent: a necessary condition, each
 // row on its own. False when, at every sample, some entry row fails at every point of the box,
 // or an X_i row fails everywhere on an earlier segment (row lower bounds in downward
 // rounding, so "fails everywhere" is proven). Then no point test in the box can succeed.
@@ -477,12 +477,45 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     v += target_min[static_cast<std::size_t>(q)];
     return !(v > t.in.b(q));  // NaN: may hold
   };
+  // Row q fails at every point of the box and every sample of block k when a lower bound of its
+  // value over both exceeds b: per coordinate, c x + d |x − o| ≥ min(min α x, max α x) +
+  // min d |x − o| there, a piecewise linear function smallest at an end of the side or at a
+  // breakpoint (0, o) inside it. Such blocks are passed (no point test could enter there).
+  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite();
+  auto block_fails = [&](std::size_t k, Eigen::Index q) {
+    const double* B = t.in.dirs[static_cast<std::size_t>(q)]->block(k);
+    const Eigen::Index mi = t.mi;
+    double v = 0.0;
+    for (Eigen::Index l = 0; l < mi; ++l) {
+      const double lo = b.lo_i(l), hi = b.hi_i(l), o = t.in.ri_origin(l);
+      auto h = [&](double x) { return std::min(B[l] * x, B[mi + l] * x) + B[2 * mi + l] * std::max(x - o, o - x); };
+      v += std::min({h(lo), h(hi), h(std::clamp(o, lo, hi)), h(std::clamp(0.0, lo, hi))});
+    }
+    v += B[3 * mi];
+    v += target_min[static_cast<std::size_t>(q)];
+    return v > t.in.b(q);  // (NaN: not shown)
+  };
+  constexpr std::size_t kB = detail::DirectionRows::kBlock;
+  Eigen::Index first_in = 0;
   const std::size_t K = t.samples;
-  std::size_t checked_x = 0;
+  // (X_i holds on the whole R_i, and so on this box, before XRows::whole)
+  std::size_t checked_x = std::min(t.x->whole, K == 0 ? 0 : K - 1);
   for (std::size_t s = 0; s < K; ++s) {
     if (t.times[s] > horizon) return false;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) return false;
+    if (s % kB == 0 && t.n_in > 0 && finite_box) {
+      bool fails = block_fails(s / kB, first_in);
+      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
+        if (q != first_in && block_fails(s / kB, q)) {
+          fails = true;
+          first_in = q;
+        }
+      if (fails) {
+        s = std::min(K, (s / kB + 1) * kB) - 1;  // (the X_i rows of its segments: at the next sample)
+        continue;
+      }
+    }
     for (; checked_x < need; ++checked_x)
       for (Eigen::Index q = 0; q < t.n_x; ++q)
         if (!row_may_hold(t.x->rows, static_cast<Eigen::Index>(checked_x) * t.n_x + q)) return false;
