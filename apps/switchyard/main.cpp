@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -127,6 +128,14 @@ sg::BuiltGraph build(const sg::ModeLibrary& lib, const AnalysisFlags& flags) {
 }
 
 void write(const std::string& path, const std::string& content) {
+  try {
+    sg::write_file_atomically(path, content);
+  } catch (const std::exception& e) {
+    throw ExitWith{kInternal, e.what()};
+  }
+}
+
+void write(const std::string& path, const std::function<void(std::ostream&)>& content) {
   try {
     sg::write_file_atomically(path, content);
   } catch (const std::exception& e) {
@@ -301,10 +310,10 @@ int run(int argc, char** argv) {
     out.to_stderr = json_path == "-" || dot_path == "-";
     const sg::ModeLibrary lib = load(lib_path);
     const sg::BuiltGraph b = build(lib, graph_flags);
-    const std::string json = json_path.empty() ? std::string() : sg::graph_json(b.graph);
     const std::string dot = dot_path.empty() ? std::string() : sg::graph_dot(b.graph);
     print_summary(out, lib, b, verbose || lib.modes.size() <= 20);
-    if (!json_path.empty()) write(json_path, json);
+    // (streamed: the JSON of a large graph is GBs)
+    if (!json_path.empty()) write(json_path, [&](std::ostream& os) { sg::write_graph_json(b.graph, os); });
     if (!dot_path.empty()) write(dot_path, dot);
     return kOk;
   }

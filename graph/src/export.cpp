@@ -1,6 +1,7 @@
 #include <switchyard/graph/export.hpp>
 
 #include <algorithm>
+#include <ostream>
 #include <cmath>
 #include <span>
 #include <string_view>
@@ -155,8 +156,25 @@ class Element {
 
 // `"key": [ ... ]` as dump(2) writes it at depth 1; element(i) appends element i at 4 spaces
 // (no trailing newline).
+// Where the text goes: kept in `out` (sink null), or passed to the sink whenever a few MB have
+// gathered (a large graph's JSON is GBs: one string of it cost its memory and its page faults).
+struct Output {
+  std::string& out;
+  std::ostream* sink = nullptr;
+  void flush_if_large() {
+    constexpr std::size_t kChunk = std::size_t{4} << 20;
+    if (sink && out.size() >= kChunk) flush();
+  }
+  void flush() {
+    if (!sink) return;
+    sink->write(out.data(), static_cast<std::streamsize>(out.size()));
+    out.clear();
+  }
+};
+
 template <class AppendElement>
-void append_array(std::string& out, std::string_view key, std::size_t count, AppendElement&& element) {
+void append_array(Output& o, std::string_view key, std::size_t count, AppendElement&& element) {
+  std::string& out = o.out;
   out += "  \"";
   out += key;
   out += "\": ";
@@ -167,6 +185,7 @@ void append_array(std::string& out, std::string_view key, std::size_t count, App
     for (std::size_t i = 0; i < count; ++i) {
       element(i);
       out += i + 1 < count ? ",\n" : "\n";
+      o.flush_if_large();
     }
     out += "  ]";
   }
@@ -214,7 +233,8 @@ std::size_t estimated_size(const ConsistentGraph& g, const std::vector<std::stri
 
 }  // namespace
 
-std::string graph_json(const ConsistentGraph& g) {
+namespace {
+void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* sink) {
   // Every name is escaped once: a submode name appears in up to thousands of links.
   std::vector<std::string> mode_q, submode_q;
   mode_q.reserve(g.modes.size());
@@ -222,14 +242,14 @@ std::string graph_json(const ConsistentGraph& g) {
   submode_q.reserve(g.submode_count());
   for (std::size_t s = 0; s < g.submode_count(); ++s) submode_q.push_back(quoted(g.submode_name(s)));
 
-  std::string out;
-  out.reserve(estimated_size(g, mode_q, submode_q));
+  Output o{out, sink};
+  out.reserve(sink ? (std::size_t{5} << 20) : estimated_size(g, mode_q, submode_q));
   out += "{\n";
-  append_array(out, "modes", g.modes.size(), [&](std::size_t i) {
+  append_array(o, "modes", g.modes.size(), [&](std::size_t i) {
     out += "    ";
     out += mode_q[i];
   });
-  append_array(out, "transitions", g.transitions.size(), [&](std::size_t t) {
+  append_array(o, "transitions", g.transitions.size(), [&](std::size_t t) {
     const Transition& x = g.transitions[t];
     Element e(out);
     e.add("from", mode_q[x.from]);
@@ -244,7 +264,7 @@ std::string graph_json(const ConsistentGraph& g) {
     append_quoted(e.key("how"), x.how);
     e.end();
   });
-  append_array(out, "rejected", g.rejected.size(), [&](std::size_t i) {
+  append_array(o, "rejected", g.rejected.size(), [&](std::size_t i) {
     const Rejection& r = g.rejected[i];
     Element e(out);
     e.add("from", mode_q[r.from]);
@@ -254,7 +274,7 @@ std::string graph_json(const ConsistentGraph& g) {
     if (r.witness) append_numbers(e.key("witness"), values(*r.witness), 6);
     e.end();
   });
-  append_array(out, "submodes", g.submode_count(), [&](std::size_t s) {
+  append_array(o, "submodes", g.submode_count(), [&](std::size_t s) {
     const Transition& x = g.transitions[s / 2];
     Element e(out);
     e.add("name", submode_q[s]);
@@ -266,7 +286,7 @@ std::string graph_json(const ConsistentGraph& g) {
   });
   // Links in CSR order: link k belongs to the transition a with link_offsets[a] <= k < [a + 1].
   std::size_t a = 0;
-  append_array(out, "links", g.link_count(), [&](std::size_t k) {
+  append_array(o, "links", g.link_count(), [&](std::size_t k) {
     while (g.link_offsets[a + 1] <= k) ++a;
     Element e(out);
     e.add("from", submode_q[2 * a + 1]);
@@ -282,8 +302,21 @@ std::string graph_json(const ConsistentGraph& g) {
   out += "  \"summary\": ";
   append_indented(out, summary.dump(2), 2);
   out += "\n}\n";
+  o.flush();
+}
+}  // namespace
+
+std::string graph_json(const ConsistentGraph& g) {
+  std::string out;
+  emit_graph_json(g, out, nullptr);
   return out;
 }
+
+void write_graph_json(const ConsistentGraph& g, std::ostream& os) {
+  std::string buffer;
+  emit_graph_json(g, buffer, &os);
+}
+
 
 std::string plan_json(const ConsistentGraph& g, const PlanRequest& req, const PlanResult& res) {
   json j;

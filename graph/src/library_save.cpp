@@ -152,8 +152,12 @@ std::string library_to_toml(const ModeLibrary& lib) {
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  write_file_atomically(path, [&](std::ostream& out) { out.write(content.data(), static_cast<std::streamsize>(content.size())); });
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   if (path == "-") {
-    std::cout << content;
+    write(std::cout);
     std::cout.flush();
     if (!std::cout) throw std::runtime_error("could not write to standard output");
     return;
@@ -163,7 +167,14 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("cannot write {} (for {})", tmp.string(), path.string()));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw;
+    }
     out.flush();
     if (!out) {
       out.close();

@@ -1,6 +1,7 @@
 #pragma once
 // Machine-readable results: JSON for scripts (docs/graph.md lists the fields), DOT for Graphviz.
 
+#include <ostream>
 #include <string>
 
 #include <switchyard/graph/consistent_graph.hpp>
@@ -11,6 +12,9 @@ namespace switchyard::graph {
 /// {"modes", "transitions", "rejected", "submodes", "links", "summary"}. Unbounded box bounds are
 /// null (a null lower bound is -inf, a null upper bound +inf).
 std::string graph_json(const ConsistentGraph& graph);
+/// The same text, written to `os` a few MB at a time (a graph of 1000 modes gives GBs of JSON:
+/// no copy of it is held in memory).
+void write_graph_json(const ConsistentGraph& graph, std::ostream& os);
 
 /// {"task", "cost", "found", "sequence", "submodes", "references", "switches", "time_bound"} when
 /// found; {"task", "cost", "found": false, "status", "reason", "blocking"} otherwise.

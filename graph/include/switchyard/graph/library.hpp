@@ -3,7 +3,9 @@
 // TOML format of docs/mode-library-format.md.
 
 #include <filesystem>
+#include <functional>
 #include <limits>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -75,5 +77,7 @@ void save_library(const ModeLibrary& library, const std::filesystem::path& path)
 
 /// Writes `content` to `path` atomically (temporary file + rename). "-" means standard output.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+/// The same for content that `write` streams (it must leave the stream good unless it failed).
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
 }  // namespace switchyard::graph
