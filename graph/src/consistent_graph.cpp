@@ -89,15 +89,20 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
   g.modes = mode_names;
 
   // --- Determine mode interconnections: a transition when R^ij = R_i^ij x R_j^ij ≠ ∅ ----------
+  std::size_t products = 0;
+  for (const reach::PairAnalysis& p : pairs)
+    if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::Product) ++products;
+  g.transitions.reserve(products);
+  g.rejected.reserve(pairs.size() - products);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
       const reach::PairAnalysis& p = pairs[i * n + j];
       const auto fi = static_cast<std::uint32_t>(i);
       const auto tj = static_cast<std::uint32_t>(j);
-      const std::string pair_name = fmt::format("({}, {})", mode_names[i], mode_names[j]);
       if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::Product) {
         if (!p.from_refs || !p.to_refs) {
-          throw std::invalid_argument(fmt::format("consistent_graph: pair {} is a Product without from_refs/to_refs", pair_name));
+          throw std::invalid_argument(fmt::format("consistent_graph: pair ({}, {}) is a Product without from_refs/to_refs",
+                                                  mode_names[i], mode_names[j]));
         }
         g.transitions.push_back({fi, tj, *p.from_refs, *p.to_refs, p.entry_lower, p.entry_upper, Origin::Paper, p.reason});
         continue;
