@@ -378,7 +378,11 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
   const Eigen::Index mi = from.reference_dim(), mj = to.reference_dim();
   T->mi = mi;
   T->mj = mj;
-  T->times = tube.times;
+  {
+    std::lock_guard<std::mutex> lock(tube.cache->mutex);
+    if (!tube.cache->times) tube.cache->times = std::make_shared<const std::vector<double>>(tube.times);
+    T->times = SampleTimes(tube.cache->times);
+  }
   T->samples = tube.times.size();
   TargetRows tr = target_rows(from, to.initial_base, to.initial_shift, fmt::format("S_{}", to.name), true, 32);
   if (tr.structural_fail) {

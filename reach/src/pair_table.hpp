@@ -106,10 +106,24 @@ struct XRows {
   mutable std::size_t whole = 0;
 };
 
+/// A tube's sample times, shared by its tables (thousands of doubles: a copy per table was a
+/// measurable part of a graph build).
+class SampleTimes {
+ public:
+  SampleTimes() : p_(std::make_shared<const std::vector<double>>()) {}
+  explicit SampleTimes(std::shared_ptr<const std::vector<double>> p) : p_(std::move(p)) {}
+  double operator[](std::size_t s) const { return (*p_)[s]; }
+  double back() const { return p_->back(); }
+  std::size_t size() const { return p_->size(); }
+
+ private:
+  std::shared_ptr<const std::vector<double>> p_;
+};
+
 struct PairTable {
   Eigen::Index mi = 0, mj = 0;
   std::size_t samples = 0;  // K + 1
-  std::vector<double> times;
+  SampleTimes times;
   // Entry at sample k: all rows of `in` hold at k and time_ok[k].
   Eigen::Index n_in = 0;
   SampledRows in;
@@ -156,6 +170,7 @@ struct TubeCache {
   std::mutex mutex;
   std::map<std::string, std::shared_ptr<const PairTable>> tables;
   std::map<std::string, std::shared_ptr<const XRows>> x_rows;  // by fingerprint(from) | mj
+  std::shared_ptr<const std::vector<double>> times;  // the tube's times, for its tables
   // The direction rows of the point sets (false) or segment sets (true) in a direction: every
   // target with a row in that direction (the faces of boxes, the 32-gons of equal balls) reads them.
   std::map<std::pair<bool, std::vector<double>>, std::shared_ptr<const DirectionRows>> directions;
