@@ -245,15 +245,22 @@ inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
 }  // namespace
 
 namespace {
-// The coordinate m when d = ±e_m (every other entry zero), else −1.
-Eigen::Index unit_axis(const Eigen::Ref<const Eigen::VectorXd>& d) {
-  Eigen::Index m = -1;
+// The positions of d's non-zero entries when there are one or two and d is finite; count 0
+// otherwise.
+struct Sparse {
+  int count = 0;
+  Eigen::Index p = 0, q = 0;
+};
+Sparse sparse_direction(const Eigen::Ref<const Eigen::VectorXd>& d) {
+  Sparse sp;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
+    if (!std::isfinite(d(i))) return {};
     if (d(i) == 0.0) continue;
-    if (m >= 0 || (d(i) != 1.0 && d(i) != -1.0)) return -1;
-    m = i;
+    if (sp.count == 2) return {};
+    (sp.count == 0 ? sp.p : sp.q) = i;
+    ++sp.count;
   }
-  return m;
+  return sp;
 }
 }  // namespace
 
@@ -261,20 +268,30 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
   const Eigen::Index n = z.dim();
   RoundUpward up;
-  // Along an axis (the faces of boxes: most supports of a reach analysis), every term of the
-  // general sums below but one per column is an exact zero, and the one is ±g_m exactly: the
-  // same sums without them, in the kernel's order (four column lanes, ((0 + 1) + (2 + 3)), then
-  // the remaining columns one by one), give the same bits in a fraction of the time.
-  if (const Eigen::Index m = unit_axis(d); m >= 0) {
+  // A direction with one or two non-zero entries (the faces of boxes, the edges of 2-D
+  // polygons: most supports of a reach analysis): every other product of the general sums below
+  // is an exact zero, and a sum of two terms and zeros is the same in any order, so the same
+  // sums without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
+  // remaining columns one by one), give the same bits in a fraction of the time.
+  if (const Sparse sp = sparse_direction(d); sp.count > 0) {
     const double* G = z.generators().data();
     const Eigen::Index cols = z.num_generators();
+    const double dp = d(sp.p), dq = sp.count == 2 ? d(sp.q) : 0.0;
+    auto column = [&](Eigen::Index j) {
+      const double gp = G[j * n + sp.p];
+      if (sp.count == 1) return std::max(dp * gp, (-dp) * gp);
+      const double gq = G[j * n + sp.q];
+      return std::max(dp * gp + dq * gq, (-dp) * gp + (-dq) * gq);
+    };
     double t[4] = {};
     Eigen::Index j = 0;
     for (; j + 4 <= cols; j += 4)
-      for (int c = 0; c < 4; ++c) t[c] += std::abs(G[(j + c) * n + m]);
+      for (int c = 0; c < 4; ++c) t[c] += column(j + c);
     double total = (t[0] + t[1]) + (t[2] + t[3]);
-    for (; j < cols; ++j) total += std::abs(G[j * n + m]);
-    double s = d(m) * z.center()(m) + total;
+    for (; j < cols; ++j) total += column(j);
+    const double* c = z.center().data();
+    const double center = sp.count == 1 ? dp * c[sp.p] : dp * c[sp.p] + dq * c[sp.q];
+    double s = center + total;
     opaque(s);
     return s;
   }

@@ -232,3 +232,40 @@ TEST_CASE("support_upper along an axis: the same bits as the general path, and a
         }
     }
 }
+
+TEST_CASE("support_upper along two coordinates: the same bits as the general path") {
+  // Directions with one or two non-zero entries take a fast path. Embedded in two more
+  // dimensions whose center and generator entries are zero, the same direction with two more
+  // non-zero entries takes the general kernels, and their products are exact zeros: the two
+  // must agree bit for bit.
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (Eigen::Index n : {2, 3, 4, 5, 7, 8})
+    for (Eigen::Index m : {0, 1, 3, 4, 5, 9, 17, 40}) {
+      VectorXd c(n);
+      MatrixXd G(n, m);
+      for (Eigen::Index i = 0; i < n; ++i) c(i) = u(gen);
+      for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(gen);
+      VectorXd c1 = VectorXd::Zero(n + 2);
+      MatrixXd G1 = MatrixXd::Zero(n + 2, m);
+      c1.head(n) = c;
+      G1.topRows(n) = G;
+      const Zonotope z(c, G), z1(c1, G1);
+      for (int trial = 0; trial < 6; ++trial) {
+        const auto p = static_cast<Eigen::Index>(gen() % static_cast<std::uint64_t>(n));
+        auto q = static_cast<Eigen::Index>(gen() % static_cast<std::uint64_t>(n));
+        if (q == p) q = (p + 1) % n;
+        VectorXd d = VectorXd::Zero(n);
+        d(p) = u(gen);
+        if (trial % 2 == 0) d(q) = u(gen);
+        VectorXd d1 = VectorXd::Zero(n + 2);
+        d1.head(n) = d;
+        d1(n) = 1.0;
+        d1(n + 1) = -1.0;
+        CAPTURE(n);
+        CAPTURE(m);
+        CHECK(support_upper(z, d) == support_upper(z1, d1));
+        CHECK(support_upper(z, d) >= support(z, d));
+      }
+    }
+}
