@@ -268,12 +268,12 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
   const Eigen::Index n = z.dim();
   RoundUpward up;
-  // A direction with one or two non-zero entries (the faces of boxes, the edges of 2-D
-  // polygons: most supports of a reach analysis): every other product of the general sums below
-  // is an exact zero, and a sum of two terms and zeros is the same in any order, so the same
-  // sums without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
-  // remaining columns one by one), give the same bits in a fraction of the time.
-  if (const Sparse sp = sparse_direction(d); sp.count > 0) {
+  // A direction with one non-zero entry (the faces of boxes: most supports of a reach
+  // analysis): every other product of the general sums below is an exact zero, so the same sums
+  // without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
+  // remaining columns one by one), give the same bits in a fraction of the time. (Two non-zero
+  // entries give the same bits too, in any order, but the vector kernel is faster for them.)
+  if (const Sparse sp = sparse_direction(d); sp.count == 1) {
     const double* G = z.generators().data();
     const Eigen::Index cols = z.num_generators();
     const double dp = d(sp.p), dq = sp.count == 2 ? d(sp.q) : 0.0;

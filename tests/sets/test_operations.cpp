@@ -233,8 +233,9 @@ TEST_CASE("support_upper along an axis: the same bits as the general path, and a
     }
 }
 
-TEST_CASE("support_upper along two coordinates: the same bits as the general path") {
-  // Directions with one or two non-zero entries take a fast path. Embedded in two more
+TEST_CASE("support_upper along one or two coordinates: the same bits as the general path") {
+  // Directions with one non-zero entry take a fast path (and a sum of two terms is the same in
+  // the kernels' order as in any other). Embedded in two more
   // dimensions whose center and generator entries are zero, the same direction with two more
   // non-zero entries takes the general kernels, and their products are exact zeros: the two
   // must agree bit for bit.
