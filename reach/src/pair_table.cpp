@@ -1039,7 +1039,7 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     table = build(from, to, *part, true, known_x, &tube);
     {
       std::lock_guard<std::mutex> lock(part->cache->mutex);
-      part->cache->x_rows.emplace(x_key, table->x);
+      if (table->x) part->cache->x_rows.emplace(x_key, table->x);
     }
     table->split = true;
     table->split_note = std::move(note);
@@ -1055,7 +1055,8 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
     }
     table = build(from, to, tube, true, known_x);
     std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    tube.cache->x_rows.emplace(x_key, table->x);
+    // (a structural or unsupported table has none: it must not stand for the tube's X_i rows)
+    if (table->x) tube.cache->x_rows.emplace(x_key, table->x);
   }
   std::lock_guard<std::mutex> lock(tube.cache->mutex);
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));

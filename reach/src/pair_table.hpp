@@ -110,11 +110,11 @@ struct XRows {
 /// measurable part of a graph build).
 class SampleTimes {
  public:
-  SampleTimes() : p_(std::make_shared<const std::vector<double>>()) {}
+  SampleTimes() = default;  // none (an outer_table's)
   explicit SampleTimes(std::shared_ptr<const std::vector<double>> p) : p_(std::move(p)) {}
   double operator[](std::size_t s) const { return (*p_)[s]; }
   double back() const { return p_->back(); }
-  std::size_t size() const { return p_->size(); }
+  std::size_t size() const { return p_ ? p_->size() : 0; }
 
  private:
   std::shared_ptr<const std::vector<double>> p_;
@@ -130,7 +130,7 @@ struct PairTable {
   std::vector<char> time_ok;
   // X_i on segment k: all rows [k * n_x, (k+1) * n_x) of x->rows hold.
   Eigen::Index n_x = 0;
-  std::shared_ptr<const XRows> x = std::make_shared<const XRows>();
+  std::shared_ptr<const XRows> x;  // (null in an outer_table: it has no per-sample rows)
   // Disjoint from the closure of S_j on segment k: some row of `out` holds at k.
   Eigen::Index n_out = 0;
   SampledRows out;

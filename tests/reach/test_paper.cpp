@@ -127,3 +127,31 @@ TEST_CASE("paper modes: Monte Carlo of Consistent verdicts (short)") { monte_car
 TEST_SUITE("long") {
   TEST_CASE("paper modes: Monte Carlo of Consistent verdicts, 10^4 per verdict") { monte_carlo_suite(10000); }
 }
+
+TEST_CASE("a structural pair's table does not stand for the tube's X_i rows of later pairs") {
+  // consistent_switch builds the table of (cruise, hover), structural (hover bounds positions that
+  // cruise leaves free), which has no per-sample rows; a later pair from the same tube must build
+  // its own X_i rows, and give what a fresh tube gives.
+  const SetpointMode from = cruise(), into = hover(), next = ascend();
+  const ModeTube used = mode_tube(from), fresh = mode_tube(from);
+  auto inside = [](const Box& R) {  // a point of R (its boxes may be unbounded)
+    Eigen::VectorXd r(R.dim());
+    for (Eigen::Index l = 0; l < R.dim(); ++l) {
+      const double lo = R.lower()(l), hi = R.upper()(l);
+      r(l) = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : std::isfinite(lo) ? lo + 1.0 : std::isfinite(hi) ? hi - 1.0 : 0.0;
+    }
+    return r;
+  };
+  const Eigen::VectorXd rf = inside(from.references), rh = inside(into.references);
+  CHECK(consistent_switch(from, into, rf, rh, used).verdict == Consistency::NotConsistent);
+  const PairAnalysis a = analyse_pair(from, next, used), b = analyse_pair(from, next, fresh);
+  CHECK(a.verdict == b.verdict);
+  CHECK(a.shape == b.shape);
+  REQUIRE(a.from_refs.has_value() == b.from_refs.has_value());
+  if (a.from_refs) {
+    CHECK(a.from_refs->lower() == b.from_refs->lower());
+    CHECK(a.from_refs->upper() == b.from_refs->upper());
+  }
+  CHECK(a.entry_lower == b.entry_lower);
+  CHECK(a.entry_upper == b.entry_upper);
+}
