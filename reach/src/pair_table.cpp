@@ -589,6 +589,14 @@ bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const
 }
 
 namespace {
+// Σ_l c_l f_l + c_{mi+l} f_{mi+l} + κ: a direction row's tube terms at one sample (c = [α | d |
+// κ]) for r_i's terms f = [r_i | |r_i − r0|], in the order every point evaluation uses.
+inline double tube_terms(const double* c, const double* f, Eigen::Index mi) {
+  double v = 0.0;
+  for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * f[l] + c[mi + l] * f[mi + l];
+  return v + c[2 * mi];
+}
+
 // The point's terms [r_i, |r_i − o|, r_j, |r_j|] once (upward, as row_holds computes them), and
 // each row then as the same sums in the same order: the same results as row_holds, bit for bit,
 // without recomputing |r_i − o| per row. rj may be null (mj terms zero: the X_i rows).
@@ -629,10 +637,7 @@ class PointTerms {
   }
   /// Row q at sample s, given its target_part.
   bool holds(const SampledRows& R, std::size_t s, Eigen::Index q, double target) const {
-    const double* c = R.tube(s, q);
-    double v = 0.0;
-    for (Eigen::Index l = 0; l < mi_; ++l) v += c[l] * fp_[l] + c[mi_ + l] * fp_[mi_ + l];
-    v += c[2 * mi_];
+    double v = tube_terms(R.tube(s, q), fp_, mi_);
     v += target;
     const double b = R.b(q);
     return R.strict[static_cast<std::size_t>(q)] ? v < b : v <= b;
@@ -754,13 +759,8 @@ void EntryScanner::fill_to(std::size_t s) {
   if (tube_.size() < t_.samples * static_cast<std::size_t>(n)) tube_.resize(t_.samples * static_cast<std::size_t>(n));
   const double* f = ri_terms_.data();
   for (; filled_ <= s; ++filled_)
-    for (Eigen::Index q = 0; q < n; ++q) {
-      const double* c = t_.in.tube(filled_, q);
-      double v = 0.0;
-      for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * f[l] + c[mi + l] * f[mi + l];
-      v += c[2 * mi];
-      tube_[filled_ * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] = v;
-    }
+    for (Eigen::Index q = 0; q < n; ++q)
+      tube_[filled_ * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] = tube_terms(t_.in.tube(filled_, q), f, mi);
 }
 
 bool EntryScanner::entered(const double* rj, double horizon) {
@@ -801,14 +801,8 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     if (s >= K || t_.times[s] > horizon) return false;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1 || need > x_fail_ || !t_.time_ok[s]) return false;
-    const Eigen::Index mi = t_.mi;
-    const double* f = ri_terms_.data();
     for (Eigen::Index q = 0; q < n; ++q) {  // as fill_to and holds compute them
-      const double* c = t_.in.tube(s, q);
-      double v = 0.0;
-      for (Eigen::Index l = 0; l < mi; ++l) v += c[l] * f[l] + c[mi + l] * f[mi + l];
-      v += c[2 * mi];
-      v = v + target_[static_cast<std::size_t>(q)];
+      const double v = tube_terms(t_.in.tube(s, q), ri_terms_.data(), t_.mi) + target_[static_cast<std::size_t>(q)];
       const double b = t_.in.b(q);
       if (!(t_.in.strict[static_cast<std::size_t>(q)] ? v < b : v <= b)) return false;
     }

@@ -245,22 +245,16 @@ inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
 }  // namespace
 
 namespace {
-// The positions of d's non-zero entries when there are one or two and d is finite; count 0
-// otherwise.
-struct Sparse {
-  int count = 0;
-  Eigen::Index p = 0, q = 0;
-};
-Sparse sparse_direction(const Eigen::Ref<const Eigen::VectorXd>& d) {
-  Sparse sp;
+// The position of d's only non-zero entry when d is finite and has exactly one, else −1.
+Eigen::Index single_entry(const Eigen::Ref<const Eigen::VectorXd>& d) {
+  Eigen::Index p = -1;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
-    if (!std::isfinite(d(i))) return {};
+    if (!std::isfinite(d(i))) return -1;
     if (d(i) == 0.0) continue;
-    if (sp.count == 2) return {};
-    (sp.count == 0 ? sp.p : sp.q) = i;
-    ++sp.count;
+    if (p >= 0) return -1;
+    p = i;
   }
-  return sp;
+  return p;
 }
 }  // namespace
 
@@ -272,16 +266,14 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   // analysis): every other product of the general sums below is an exact zero, so the same sums
   // without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
   // remaining columns one by one), give the same bits in a fraction of the time. (Two non-zero
-  // entries give the same bits too, in any order, but the vector kernel is faster for them.)
-  if (const Sparse sp = sparse_direction(d); sp.count == 1) {
+  // entries would too, but the vector kernel measured faster for them.)
+  if (const Eigen::Index p = single_entry(d); p >= 0) {
     const double* G = z.generators().data();
     const Eigen::Index cols = z.num_generators();
-    const double dp = d(sp.p), dq = sp.count == 2 ? d(sp.q) : 0.0;
+    const double dp = d(p);
     auto column = [&](Eigen::Index j) {
-      const double gp = G[j * n + sp.p];
-      if (sp.count == 1) return std::max(dp * gp, (-dp) * gp);
-      const double gq = G[j * n + sp.q];
-      return std::max(dp * gp + dq * gq, (-dp) * gp + (-dq) * gq);
+      const double gp = G[j * n + p];
+      return std::max(dp * gp, (-dp) * gp);
     };
     double t[4] = {};
     Eigen::Index j = 0;
@@ -289,9 +281,7 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
       for (int c = 0; c < 4; ++c) t[c] += column(j + c);
     double total = (t[0] + t[1]) + (t[2] + t[3]);
     for (; j < cols; ++j) total += column(j);
-    const double* c = z.center().data();
-    const double center = sp.count == 1 ? dp * c[sp.p] : dp * c[sp.p] + dq * c[sp.q];
-    double s = center + total;
+    double s = dp * z.center()(p) + total;
     opaque(s);
     return s;
   }
