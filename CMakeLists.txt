@@ -15,6 +15,7 @@ option(SWITCHYARD_BUILD_TESTS "Build the doctest suites" ON)
 option(SWITCHYARD_BUILD_BENCH "Build the benchmark program" ON)
 option(SWITCHYARD_BUILD_APPS "Build the switchyard command line and the helicopter example" ON)
 option(SWITCHYARD_BUILD_RENDER "Build the render module (Cairo, OSMesa, Graphviz)" ON)
+option(SWITCHYARD_MIMALLOC "Link the command line and the bench program with mimalloc (not the libraries)" ON)
 
 include(GNUInstallDirs)
 include(cmake/SwitchyardWarnings.cmake)
@@ -30,6 +31,16 @@ find_package(tomlplusplus REQUIRED)        # graph: mode library files
 find_package(nlohmann_json 3.10 REQUIRED)  # graph: JSON export
 if(SWITCHYARD_BUILD_APPS)
   find_package(CLI11 REQUIRED)
+endif()
+# The executables' allocator. A graph build of a large library makes millions of small,
+# short-lived allocations from two threads; glibc's malloc spends a fifth of the time there
+# (docs/graph.md, Scale). The libraries do not link it: an embedding program keeps its own.
+# Not with the sanitizers, which replace malloc themselves.
+if(SWITCHYARD_MIMALLOC AND NOT SWITCHYARD_SANITIZE)
+  find_package(mimalloc 2.0 REQUIRED CONFIG)
+  set(SWITCHYARD_ALLOCATOR mimalloc)
+else()
+  set(SWITCHYARD_ALLOCATOR "")
 endif()
 if(SWITCHYARD_BUILD_RENDER)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

@@ -13,7 +13,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libcairo2-dev
   libosmesa6-dev libfmt-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
-  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev fonts-dejavu-core)
+  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev libmimalloc-dev fonts-dejavu-core)
 
 install_missing() {
   local missing=()

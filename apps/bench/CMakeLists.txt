@@ -7,7 +7,7 @@ endif()
 find_package(benchmark REQUIRED)
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(switchyard_bench ${BENCH_SOURCES})
-target_link_libraries(switchyard_bench PRIVATE benchmark::benchmark switchyard::sets switchyard_flags)
+target_link_libraries(switchyard_bench PRIVATE benchmark::benchmark switchyard::sets switchyard_flags ${SWITCHYARD_ALLOCATOR})
 # Cases of the other modules (bench_reach.cpp, ...) compile when their library is linked.
 foreach(mod reach graph)
   if(TARGET switchyard::${mod})

@@ -23,6 +23,9 @@ using detail::LinearRows;
 using detail::PairTable;
 using detail::SampledRows;
 
+// Faces are pushed to a relative kFaceTolerance of the farthest position proven.
+constexpr double kFaceTolerance = 1e-9;
+
 // Upper bound of max over [lo, hi] of c·x + d·|x − o| (d >= 0, o finite), inside RoundUpward.
 double term_max(double c, double d, double lo, double hi, double o = 0.0) {
   auto at = [&](double x) -> double {
@@ -859,6 +862,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon, proven_entry, x_progress);
           double far = side ? std::min(limit, proposal) : std::max(limit, proposal);
           if (!(side ? far > keep : far < keep)) continue;  // no room (or NaN)
+          // Room below the bisection's tolerance: the face is where it can be pushed to (the
+          // tries below would fail at the threshold and the bisection would not start). On the
+          // synthetic library this is every face of the second round: 3 box scans each, saved.
+          if (std::isfinite(far) && std::abs(far - keep) <= kFaceTolerance * std::max(1.0, std::abs(keep))) continue;
           bool moved = false;
           if (std::isinf(far)) {
             v = far;
@@ -876,9 +883,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
             }
           }
           if (moved) continue;
-          // Bisection to a relative 1e-9 of the face position between keep (proven) and far.
+          // Bisection to a relative kFaceTolerance of the face position between keep (proven) and far.
           double good_v = keep, bad_v = far;
-          for (int it = 0; it < 40 && std::abs(bad_v - good_v) > 1e-9 * std::max(1.0, std::abs(good_v)); ++it) {
+          for (int it = 0; it < 40 && std::abs(bad_v - good_v) > kFaceTolerance * std::max(1.0, std::abs(good_v)); ++it) {
             const double mid = 0.5 * (good_v + bad_v);
             v = mid;
             if (box_ok(lo, hi)) good_v = mid; else bad_v = mid;
