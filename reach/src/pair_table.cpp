@@ -154,10 +154,14 @@ struct RowBuilder {
 
 // α = M.midᵀ a (round to nearest), d = |M.rad|ᵀ|a| + γ |M.mid|ᵀ|a| (upward: it covers α's
 // rounding), for a general direction a.
-void lin_terms(const MatrixEnclosure& M, const Eigen::VectorXd& a, double* alpha, double* d) {
+// In two parts, for loops that hold one guard: lin_alpha in round to nearest, then
+// lin_allowance_unguarded with upward rounding set by the caller.
+void lin_alpha(const MatrixEnclosure& M, const Eigen::VectorXd& a, double* alpha) {
   const Eigen::Index mi = M.mid.cols();
   for (Eigen::Index j = 0; j < mi; ++j) alpha[j] = M.mid.col(j).dot(a);
-  RoundUpward up;
+}
+void lin_allowance_unguarded(const MatrixEnclosure& M, const Eigen::VectorXd& a, double* d) {
+  const Eigen::Index mi = M.mid.cols();
   const double g = gamma_n(a.size() + 1);
   for (Eigen::Index j = 0; j < mi; ++j) {
     double t1 = 0.0, t2 = 0.0;
@@ -172,8 +176,8 @@ void lin_terms(const MatrixEnclosure& M, const Eigen::VectorXd& a, double* alpha
 // One sample of a direction's rows (see DirectionRows): [α | d | κ] from the map M of r_i − r0
 // and an upper bound `sup` of a·x over the set at r = r0: a·x ≤ sup + α·(r_i − r0) + d·|r_i − r0|,
 // and κ = upper(sup − α·r0) moves the origin into the constant.
-void finish_sample(double* out, Eigen::Index mi, double sup, const Eigen::VectorXd& r0) {
-  RoundUpward up;
+// The caller has set upward rounding (loops over samples hold one guard, not one per sample).
+void finish_sample_unguarded(double* out, Eigen::Index mi, double sup, const Eigen::VectorXd& r0) {
   double k = sup;
   for (Eigen::Index l = 0; l < r0.size(); ++l) k += (-out[l]) * r0(l);
   out[2 * mi] = k;
@@ -190,25 +194,33 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
   D->coef.resize(count * static_cast<std::size_t>(D->stride()));
   const AxisRow w = axis_row(a);
   const double g = gamma_n(tube.k + 1);
-  for (std::size_t s = 0; s < count; ++s) {
-    double* c = D->coef.data() + static_cast<Eigen::Index>(s) * D->stride();
-    const MatrixEnclosure& M = maps[s];
-    double sup;
-    if (w.axis) {
-      // α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d, as for
-      // lin_terms (the same numbers: a test compares both).
-      RoundUpward up;
-      const double al = std::abs(w.lambda);
+  const Eigen::Index stride = D->stride();
+  if (w.axis) {
+    // α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d, as for
+    // lin_terms (the same numbers: a test compares both).
+    RoundUpward up;
+    const double al = std::abs(w.lambda);
+    for (std::size_t s = 0; s < count; ++s) {
+      double* c = D->coef.data() + static_cast<Eigen::Index>(s) * stride;
+      const MatrixEnclosure& M = maps[s];
       for (Eigen::Index l = 0; l < mi; ++l) {
         c[l] = M.mid(w.m, l) * w.lambda;
         c[mi + l] = std::abs(M.rad(w.m, l)) * al + (std::abs(M.mid(w.m, l)) * al) * g;
       }
-      sup = segments ? axis_support(ax.seg_hi, ax.seg_lo, s, w) : axis_support(ax.point_hi, ax.point_lo, s, w);
-    } else {
-      lin_terms(M, a, c, c + mi);
-      sup = support_upper(segments ? ax.seg_sets[s] : ax.point_sets[s], a);
+      const double sup = segments ? axis_support(ax.seg_hi, ax.seg_lo, s, w) : axis_support(ax.point_hi, ax.point_lo, s, w);
+      finish_sample_unguarded(c, mi, sup, tube.reference_origin);
     }
-    finish_sample(c, mi, sup, tube.reference_origin);
+  } else {
+    // α of every sample first (round to nearest, lin_terms), then the upward parts in one guard
+    for (std::size_t s = 0; s < count; ++s)
+      lin_alpha(maps[s], a, D->coef.data() + static_cast<Eigen::Index>(s) * stride);
+    RoundUpward up;
+    for (std::size_t s = 0; s < count; ++s) {
+      double* c = D->coef.data() + static_cast<Eigen::Index>(s) * stride;
+      lin_allowance_unguarded(maps[s], a, c + mi);
+      finish_sample_unguarded(c, mi, support_upper_unguarded(segments ? ax.seg_sets[s] : ax.point_sets[s], a),
+                              tube.reference_origin);
+    }
   }
   if (!segments) D->summarize();  // (only the entry rows, of point sets, are scanned by blocks)
   return D;
@@ -253,12 +265,17 @@ std::vector<std::shared_ptr<const DirectionRows>> streamed_direction_rows(const 
   std::optional<MatrixEnclosure> Mloc;
   SetStream sets(tube, segments);
   for (std::size_t s = 0; s < count && !dirs.empty(); ++s) {
-    const Zonotope& Z = sets.at(s);
-    if (!base) Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
+    const Zonotope& Z = sets.at(s);  // (round to nearest, as point_set)
+    if (!base) {
+      Mloc = segments ? tube.segment_map(s) : tube.point_map(s);
+      for (std::size_t q = 0; q < dirs.size(); ++q)
+        lin_alpha(*Mloc, dirs[q], out[q]->coef.data() + static_cast<Eigen::Index>(s) * (2 * mi + 1));
+    }
+    RoundUpward up;  // one guard per sample for all directions
     for (std::size_t q = 0; q < dirs.size(); ++q) {
       double* c = out[q]->coef.data() + static_cast<Eigen::Index>(s) * (2 * mi + 1);
-      if (!base) lin_terms(*Mloc, dirs[q], c, c + mi);
-      finish_sample(c, mi, support_upper(Z, dirs[q]), tube.reference_origin);
+      if (!base) lin_allowance_unguarded(*Mloc, dirs[q], c + mi);
+      finish_sample_unguarded(c, mi, support_upper_unguarded(Z, dirs[q]), tube.reference_origin);
     }
   }
   if (!segments)

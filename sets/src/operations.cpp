@@ -258,10 +258,10 @@ Eigen::Index single_entry(const Eigen::Ref<const Eigen::VectorXd>& d) {
 }
 }  // namespace
 
-double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
-  detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
+namespace {
+// support_upper's sums; the caller has set upward rounding.
+double support_upper_sums(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   const Eigen::Index n = z.dim();
-  RoundUpward up;
   // A direction with one non-zero entry (the faces of boxes: most supports of a reach
   // analysis): every other product of the general sums below is an exact zero, so the same sums
   // without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
@@ -288,8 +288,20 @@ double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
   // |d . g| <= max(up(d . g), up(-d . g)) per column, summed upward (kernels::abs_dot_sum_upper).
   double s = dot_bounds(d.data(), z.center().data(), n).up +
              detail::kernels::abs_dot_sum_upper(z.generators().data(), n, z.num_generators(), d.data());
-  opaque(s);  // computed before the guard restores the caller's rounding mode
+  opaque(s);  // computed before the caller's guard restores its rounding mode
   return s;
+}
+}  // namespace
+
+double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support_upper(Zonotope, d)");
+  RoundUpward up;
+  return support_upper_sums(z, d);
+}
+
+double support_upper_unguarded(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
+  detail::require_same_dim(z.dim(), d.size(), "support_upper_unguarded(Zonotope, d)");
+  return support_upper_sums(z, d);
 }
 
 void axis_supports_upper(const Zonotope& z, double* upper, double* lower_neg) {

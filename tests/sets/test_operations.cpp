@@ -270,3 +270,45 @@ TEST_CASE("support_upper along one or two coordinates: the same bits as the gene
       }
     }
 }
+
+TEST_CASE("support_upper_unguarded inside a RoundUpward guard: support_upper's bits") {
+  // One guard around many calls (the loops of reach) must give what each guarded call gives,
+  // for axis directions (the fast path) and general ones, and stay an upper bound.
+  std::mt19937_64 gen(19);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (Eigen::Index n : {1, 3, 5, 8})
+    for (Eigen::Index m : {0, 2, 5, 13}) {
+      VectorXd c(n);
+      MatrixXd G(n, m);
+      for (Eigen::Index i = 0; i < n; ++i) c(i) = u(gen);
+      for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(gen);
+      const Zonotope z(c, G);
+      std::vector<VectorXd> dirs;
+      for (Eigen::Index k = 0; k < n; ++k) dirs.push_back(VectorXd::Unit(n, k) * (k % 2 ? -1.0 : 1.0));
+      for (int t = 0; t < 4; ++t) dirs.push_back(VectorXd::NullaryExpr(n, [&] { return u(gen); }));
+      std::vector<double> guarded, inside(dirs.size());
+      for (const auto& d : dirs) guarded.push_back(support_upper(z, d));
+      {
+        RoundUpward up;
+        for (std::size_t q = 0; q < dirs.size(); ++q) inside[q] = support_upper_unguarded(z, dirs[q]);
+      }
+      CAPTURE(n);
+      CAPTURE(m);
+      CHECK(inside == guarded);
+      for (std::size_t q = 0; q < dirs.size(); ++q) {
+        // h_Z(d) in long double (its own error ~1e-19 relative, far below the bound's slack)
+        const VectorXd& d = dirs[q];
+        long double exact = 0.0L, scale = 1.0L;
+        for (Eigen::Index i = 0; i < n; ++i) exact += static_cast<long double>(c(i)) * d(i);
+        for (Eigen::Index j = 0; j < m; ++j) {
+          long double gd = 0.0L;
+          for (Eigen::Index i = 0; i < n; ++i) gd += static_cast<long double>(G(i, j)) * d(i);
+          exact += std::abs(gd);
+          scale += std::abs(gd);
+        }
+        CHECK(static_cast<long double>(inside[q]) >= exact - 1e-17L * (scale + std::abs(exact)));
+      }
+    }
+  CHECK_THROWS_AS(support_upper_unguarded(Zonotope(VectorXd::Zero(2), MatrixXd::Identity(2, 2)), VectorXd::Zero(3)),
+                  std::invalid_argument);
+}

@@ -14,6 +14,11 @@ namespace switchyard {
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
 /// An upper bound of h_Z(d) in exact arithmetic (computed with upward rounding).
 double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
+/// support_upper for a caller that has set upward rounding already (inside a RoundUpward
+/// guard: a precondition, not checked; in another mode the result is not a bound). The same
+/// bits, without the two rounding-mode switches per call, which cost as much as the sums for the
+/// small sets of a loop over many samples and directions.
+double support_upper_unguarded(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
 /// support_upper(z, e_m) into upper(m) and support_upper(z, −e_m) into lower_neg(m), for every
 /// coordinate m, in one pass over the generators (the same values: the interval hull's ends,
 /// [−lower_neg, upper], rounded outward). upper and lower_neg must have z.dim() entries.
