@@ -851,46 +851,65 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // face, so face_limit proposes the farthest position in one pass over the table; the proposal
   // is kept only once scan_box proves it (upward rounding), else a slightly shorter one, else
   // bisection between the last proven position and the proposal.
+  // A face is settled once it provably has no room beyond the tolerance: a second round, after
+  // the other faces grew, cannot move it, because a larger box's faces can only move less (its
+  // points include the smaller box's, so each row's maximum over it is no smaller). Settled are
+  // faces with no room, faces accepted within the tolerance of face_limit's proposal (the
+  // farthest position up to its rounding), and faces whose bisection converged (its bad end
+  // fails for the larger boxes too). The second round visits only the others (an unbounded
+  // proposal replaced by a finite one, a proposal accepted at a fraction farther from it, a
+  // bisection stopped by its iteration cap, NaN): on the synthetic library it had nothing to
+  // do, at the cost of a face_limit pass per face.
+  std::vector<char> settled;
   auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+    settled.assign(static_cast<std::size_t>(2 * dims), 0);
     for (int round = 0; round < 2; ++round)
       for (Eigen::Index l = 0; l < dims; ++l)
         for (int side = 0; side < 2; ++side) {
+          char& done = settled[static_cast<std::size_t>(2 * l + side)];
+          if (done) continue;
           double& v = side ? hi(l) : lo(l);
           const double limit = side ? full_hi(l) : full_lo(l);
           if (v == limit) continue;
           const double keep = v;
           const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon, proven_entry, x_progress);
           double far = side ? std::min(limit, proposal) : std::max(limit, proposal);
+          done = !std::isnan(far);
           if (!(side ? far > keep : far < keep)) continue;  // no room (or NaN)
           // Room below the bisection's tolerance: the face is where it can be pushed to (the
-          // tries below would fail at the threshold and the bisection would not start). On the
-          // synthetic library this is every face of the second round: 3 box scans each, saved.
+          // tries below would fail at the threshold and the bisection would not start).
           if (std::isfinite(far) && std::abs(far - keep) <= kFaceTolerance * std::max(1.0, std::abs(keep))) continue;
-          bool moved = false;
+          done = 0;
+          bool moved = false, substituted = false;
           if (std::isinf(far)) {
             v = far;
             if (box_ok(lo, hi)) continue;
             // (far is infinite only when the limit is) an unbounded proposal that does not
             // verify: search a finite one below
             far = keep + (side ? 1.0 : -1.0) * 4.0 * options.unbounded_cap;
+            substituted = true;
           }
           // Not the proposal itself: rows of open sets are strict, and at the threshold they fail.
           for (double f : {1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
             v = keep + (far - keep) * f;
             if (box_ok(lo, hi)) {
               moved = true;
+              done = !substituted && std::abs(far - v) <= kFaceTolerance * std::max(1.0, std::abs(v));
               break;
             }
           }
           if (moved) continue;
-          // Bisection to a relative kFaceTolerance of the face position between keep (proven) and far.
+          // Bisection to a relative kFaceTolerance of the face position between keep (proven) and
+          // far (whose fractions above failed, and so does every position beyond them).
           double good_v = keep, bad_v = far;
-          for (int it = 0; it < 40 && std::abs(bad_v - good_v) > kFaceTolerance * std::max(1.0, std::abs(good_v)); ++it) {
+          auto converged = [&] { return std::abs(bad_v - good_v) <= kFaceTolerance * std::max(1.0, std::abs(good_v)); };
+          for (int it = 0; it < 40 && !converged(); ++it) {
             const double mid = 0.5 * (good_v + bad_v);
             v = mid;
             if (box_ok(lo, hi)) good_v = mid; else bad_v = mid;
           }
           v = good_v;
+          done = converged();
         }
   };
   bool hull_ok = box_ok(hlo, hhi);
