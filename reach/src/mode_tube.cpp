@@ -429,7 +429,41 @@ SetStream::SetStream(const ModeTube& tube, bool segments)
     : tube_(tube),
       segments_(segments),
       y0abs_(abs_hull(tube.y0_center, tube.y0_generators)),
-      z_(Eigen::VectorXd(), Eigen::MatrixXd(), ::switchyard::detail::Unchecked{}) {}
+      z_(Eigen::VectorXd(), Eigen::MatrixXd(), ::switchyard::detail::Unchecked{}) {
+  // Y0's generators each with one non-zero entry (a box, the rest part of a split table)?
+  const Eigen::MatrixXd& G = tube.y0_generators;
+  for (Eigen::Index j = 0; j < G.cols(); ++j) {
+    Eigen::Index p = -1;
+    for (Eigen::Index i = 0; i < G.rows(); ++i)
+      if (G(i, j) != 0.0) {
+        if (p >= 0 || !std::isfinite(G(i, j))) {
+          single_.clear();
+          return;
+        }
+        p = i;
+      }
+    if (p < 0) {
+      single_.clear();
+      return;
+    }
+    single_.push_back(p);
+  }
+}
+
+// out = P · y0_generators. With one non-zero entry g per generator (row p), every other term of
+// the product's sums is an exact zero, so column j is P.col(p) · g: the product's values (up to
+// the sign of zero entries, which no support reads), without its k³ operations.
+void SetStream::mul_generators(const Eigen::Ref<const Eigen::MatrixXd>& P, Eigen::Ref<Eigen::MatrixXd> out) const {
+  const Eigen::MatrixXd& G = tube_.y0_generators;
+  if (single_.empty() && G.cols() > 0) {
+    out.noalias() = P * G;
+    return;
+  }
+  for (Eigen::Index j = 0; j < G.cols(); ++j) {
+    const Eigen::Index p = single_[static_cast<std::size_t>(j)];
+    out.col(j) = P.col(p) * G(p, j);
+  }
+}
 
 const Zonotope& SetStream::at(std::size_t s) {
   const ModeTube& t = tube_;
@@ -443,7 +477,7 @@ const Zonotope& SetStream::at(std::size_t s) {
     prod_.noalias() = P.mid * t.y0_center;
     c = t.center_offset + prod_ + t.v_center[s];
     G.resize(k, g0 + gv + k);
-    G.leftCols(g0).noalias() = P.mid * t.y0_generators;
+    mul_generators(P.mid, G.leftCols(g0));
     if (gv > 0) G.middleCols(g0, gv) = t.v_box[s].asDiagonal();
     abs_mul_into(P.rad, y0abs_, box_);
     abs_mul_into(P.mid, y0abs_, mag_);
@@ -462,9 +496,9 @@ const Zonotope& SetStream::at(std::size_t s) {
     prod_.noalias() = pm_ * t.y0_center;
     c = t.center_offset + prod_ + t.v_center[s];
     G.resize(k, 2 * g0 + 1 + gv + k);
-    G.leftCols(g0).noalias() = pm_ * t.y0_generators;
+    mul_generators(pm_, G.leftCols(g0));
     G.col(g0).noalias() = pd_ * t.y0_center;
-    G.middleCols(g0 + 1, g0).noalias() = pd_ * t.y0_generators;
+    mul_generators(pd_, G.middleCols(g0 + 1, g0));
     if (gv > 0) G.middleCols(2 * g0 + 1, gv) = t.v_box[s].asDiagonal();
     abs_mul_into(t.phi_seg_extra[s], y0abs_, box_);
     abs_mul_into(P0.mid, y0abs_, mag_);

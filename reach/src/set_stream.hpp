@@ -2,6 +2,7 @@
 // A tube's sets sample after sample, in reused storage (internal to reach).
 
 #include <cstddef>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -22,8 +23,10 @@ class SetStream {
   const Zonotope& at(std::size_t s);
 
  private:
+  void mul_generators(const Eigen::Ref<const Eigen::MatrixXd>& P, Eigen::Ref<Eigen::MatrixXd> out) const;
   const ModeTube& tube_;
   bool segments_;
+  std::vector<Eigen::Index> single_;  // per Y0 generator: its only non-zero row (empty: not all have one)
   Eigen::VectorXd y0abs_, c_, prod_, box_, mag_, mag1_;
   Eigen::MatrixXd G_, pm_, pd_;
   Zonotope z_;

@@ -102,12 +102,18 @@ TEST_CASE("pair table: the shared axis path gives the general path's rows bit fo
 }
 
 TEST_CASE("SetStream gives the tube's point and segment sets bit for bit") {
+  // Box initial sets (one non-zero entry per generator of Y0: SetStream's column products) and a
+  // ball (a polygon whose generators have two: the general product).
   const SetpointMode fixed = coupled_mode("fixed", 1, false, Box(vec({-1.0, -1.0}), vec({1.0, 1.0})));
   const SetpointMode moving = coupled_mode("moving", 2, true, Box(vec({-2.0, -0.5}), vec({2.0, 1.5})));
+  SetpointMode round = coupled_mode("round", 3, false, Box(vec({-1.0, -1.0}), vec({1.0, 1.0})));
+  round.initial_base = ProductSet(3);
+  round.initial_base.add({0, 1}, Ball(vec({0.2, -0.1}), 0.7, Boundary::Open));
+  round.initial_base.add({2}, Box(vec({0.1}), vec({0.9}), Boundary::Open));
   TubeOptions o;
   o.step = 0.05;
   o.horizon = 10.0;
-  for (const SetpointMode* m : {&fixed, &moving}) {
+  for (const SetpointMode* m : {&fixed, &moving, static_cast<const SetpointMode*>(&round)}) {
     CAPTURE(m->name);
     const ModeTube tube = mode_tube(*m, o);
     REQUIRE(tube.size() > 20);
