@@ -28,10 +28,13 @@ void mix_d(std::uint64_t& h, double d) {
   std::memcpy(&v, &d, sizeof(v));
   mix(h, v);
 }
-void mix_m(std::uint64_t& h, const Eigen::MatrixXd& M) {
+// (a Ref: vectors are read in place, not copied into a temporary matrix, which was most of the
+// cost of a fingerprint; one is taken per pair of a graph build)
+void mix_m(std::uint64_t& h, const Eigen::Ref<const Eigen::MatrixXd>& M) {
   mix(h, static_cast<std::uint64_t>(M.rows()));
   mix(h, static_cast<std::uint64_t>(M.cols()));
-  for (Eigen::Index i = 0; i < M.size(); ++i) mix_d(h, M.data()[i]);
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i) mix_d(h, M(i, j));
 }
 void mix_set(std::uint64_t& h, const ProductSet& s) {
   mix(h, static_cast<std::uint64_t>(s.dim()));
