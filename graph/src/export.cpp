@@ -1,8 +1,8 @@
 #include <switchyard/graph/export.hpp>
 
 #include <algorithm>
-#include <ostream>
 #include <cmath>
+#include <ostream>
 #include <span>
 #include <string_view>
 
@@ -316,7 +316,6 @@ void write_graph_json(const ConsistentGraph& g, std::ostream& os) {
   std::string buffer;
   emit_graph_json(g, buffer, &os);
 }
-
 
 std::string plan_json(const ConsistentGraph& g, const PlanRequest& req, const PlanResult& res) {
   json j;

@@ -860,9 +860,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // proposal replaced by a finite one, a proposal accepted at a fraction farther from it, a
   // bisection stopped by its iteration cap, NaN): on the synthetic library it had nothing to
   // do, at the cost of a face_limit pass per face.
-  std::vector<char> settled;
   auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
-    settled.assign(static_cast<std::size_t>(2 * dims), 0);
+    std::vector<char> settled(static_cast<std::size_t>(2 * dims), 0);
     for (int round = 0; round < 2; ++round)
       for (Eigen::Index l = 0; l < dims; ++l)
         for (int side = 0; side < 2; ++side) {
@@ -874,12 +873,16 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const double keep = v;
           const double proposal = face_limit(T, split(lo, hi), l, side == 1, horizon, proven_entry, x_progress);
           double far = side ? std::min(limit, proposal) : std::max(limit, proposal);
-          done = !std::isnan(far);
-          if (!(side ? far > keep : far < keep)) continue;  // no room (or NaN)
+          if (!(side ? far > keep : far < keep)) {  // no room (or NaN: tried again in round 2)
+            done = !std::isnan(far);
+            continue;
+          }
           // Room below the bisection's tolerance: the face is where it can be pushed to (the
           // tries below would fail at the threshold and the bisection would not start).
-          if (std::isfinite(far) && std::abs(far - keep) <= kFaceTolerance * std::max(1.0, std::abs(keep))) continue;
-          done = 0;
+          if (std::isfinite(far) && std::abs(far - keep) <= kFaceTolerance * std::max(1.0, std::abs(keep))) {
+            done = 1;
+            continue;
+          }
           bool moved = false, substituted = false;
           if (std::isinf(far)) {
             v = far;

@@ -200,7 +200,7 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
   const Eigen::Index stride = D->stride();
   if (w.axis) {
     // α = λ·mid(m, ·) is exact for λ = ±1 and otherwise within the γ allowance in d, as for
-    // lin_terms (the same numbers: a test compares both).
+    // lin_alpha and lin_allowance_unguarded (the same numbers: a test compares both).
     RoundUpward up;
     const double al = std::abs(w.lambda);
     for (std::size_t s = 0; s < count; ++s) {
@@ -214,7 +214,7 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
       finish_sample_unguarded(c, mi, sup, tube.reference_origin);
     }
   } else {
-    // α of every sample first (round to nearest, lin_terms), then the upward parts in one guard
+    // α of every sample first (round to nearest), then the upward parts in one guard
     for (std::size_t s = 0; s < count; ++s)
       lin_alpha(maps[s], a, D->coef.data() + static_cast<Eigen::Index>(s) * stride);
     RoundUpward up;
