@@ -6,6 +6,7 @@
 #   ./run.sh build   install and build only
 #   ./run.sh long    the long randomized property runs (ctest label `long`)
 #   ./run.sh bench   the benchmark program (Google Benchmark), figures printed
+#   ./run.sh fuzz    the loader's libFuzzer target on its corpus for FUZZ_SECONDS (default 60)
 # Environment: BUILD_DIR (default build), SWITCHYARD_SANITIZE=ON for an ASan/UBSan build,
 # JOBS (default: all cores), EXTRA_CMAKE_ARGS (more -D options).
 set -euo pipefail
@@ -13,11 +14,13 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libcairo2-dev
   libosmesa6-dev libfmt-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
-  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev libmimalloc-dev fonts-dejavu-core)
+  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev libmimalloc-dev fonts-dejavu-core python3)
+# The loader's fuzz target (./run.sh fuzz) needs clang with libFuzzer's runtime.
+FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -64,8 +67,23 @@ case "$cmd" in
   build)
     install_missing; build
     ;;
+  fuzz)
+    install_missing "${FUZZ_PACKAGES[@]}"
+    fuzz_dir=${FUZZ_BUILD_DIR:-build-fuzz}
+    cmake -S . -B "$fuzz_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DSWITCHYARD_FUZZ=ON \
+      -DSWITCHYARD_BUILD_RENDER=OFF -DSWITCHYARD_BUILD_APPS=OFF -DSWITCHYARD_BUILD_TESTS=OFF -DSWITCHYARD_BUILD_BENCH=OFF \
+      -DSWITCHYARD_MIMALLOC=OFF -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fsanitize=fuzzer-no-link" >/dev/null
+    cmake --build "$fuzz_dir" -j "$JOBS" --target switchyard_fuzz_load_library
+    # The corpus: the examples, every bad input, the regressions the fuzzer found; the fuzzer
+    # adds what it finds to a scratch copy, so the checked-in corpus stays as it is.
+    corpus="$fuzz_dir/corpus"
+    rm -rf "$corpus" && mkdir -p "$corpus"
+    cp examples/*.toml tests/apps/bad/*.toml graph/fuzz/regressions/*.toml "$corpus"/
+    "$fuzz_dir/graph/switchyard_fuzz_load_library" "$corpus" -max_total_time="${FUZZ_SECONDS:-60}" -max_len=65536 \
+      -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$fuzz_dir/"
+    ;;
   *)
-    echo "usage: ./run.sh paper|test|long|bench|build" >&2
+    echo "usage: ./run.sh paper|test|long|bench|build|fuzz" >&2
     exit 2
     ;;
 esac

@@ -1,5 +1,7 @@
 # The `switchyard` command line (docs/graph.md lists the subcommands and exit codes).
-add_executable(switchyard main.cpp)
+file(GLOB SWITCHYARD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(switchyard ${SWITCHYARD_CLI_SOURCES})
+target_compile_definitions(switchyard PRIVATE SWITCHYARD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(switchyard PRIVATE switchyard::graph CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb
   switchyard_flags ${SWITCHYARD_ALLOCATOR})
 # `switchyard paper` needs the helicopter example library; the CLI builds without it.

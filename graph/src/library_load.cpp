@@ -2,6 +2,13 @@
 
 #include <switchyard/graph/library.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <algorithm>
 #include <variant>
 
@@ -21,10 +28,21 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "toml_prescan.hpp"
+
 namespace switchyard::graph {
 
+namespace {
+/// `s`, or its beginning and its length when it is longer than `max` bytes: a message never
+/// echoes megabytes of a malformed file.
+std::string excerpt(std::string_view s, std::size_t max) {
+  if (s.size() <= max) return std::string(s);
+  return fmt::format("{}... ({} bytes in all)", s.substr(0, max), s.size());
+}
+}  // namespace
+
 LoadError::LoadError(std::string file, long line, long column, std::string field, std::string expected)
-    : std::invalid_argument(fmt::format("{}:{}:{}: {}: {}", file, line, column, field, expected)),
+    : std::invalid_argument(fmt::format("{}:{}:{}: {}: {}", file, line, column, excerpt(field, 200), excerpt(expected, 1000))),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -122,6 +140,9 @@ class Reader {
     }
     if (std::isnan(v)) fail(n, field, "expected a number, found nan");
     if (!allow_inf && std::isinf(v)) fail(n, field, fmt::format("expected a finite number, found {}", v));
+    if (std::isfinite(v) && std::abs(v) > reach::kMaxModeMagnitude) {
+      fail(n, field, fmt::format("expected a number of at most {:.0e} in absolute value (rescale the units), found {}", reach::kMaxModeMagnitude, v));
+    }
     return v;
   }
 
@@ -240,11 +261,16 @@ class Reader {
       coords.push_back(state_index(ca[k], f, states));
     }
     const Index d = static_cast<Index>(coords.size());
-    const std::string type = string(require(t, "type", prefix, constraints ? "\"box\" or \"hpolytope\"" : "\"box\", \"ball\", \"zonotope\" or \"hpolytope\""),
+    const std::string type = string(require(t, "type", prefix, constraints ? "\"box\" or \"hpolytope\"" : "\"box\", \"ball\" or \"zonotope\""),
                                     join(prefix, "type"));
     if (type == "box") {
       check_keys(t, prefix, {"coords", "type", "lower", "upper", "boundary"});
       return {coords, box(t, prefix, d, true)};
+    }
+    if (type == "hpolytope" && !constraints) {
+      fail(*t.get("type"), join(prefix, "type"),
+           "expected \"box\", \"ball\" or \"zonotope\" for an initial-set block, found \"hpolytope\" (H-polytopes are "
+           "allowed in constraints; a tube starts from a zonotope enclosure of S_i)");
     }
     if (type == "hpolytope") {
       check_keys(t, prefix, {"coords", "type", "A", "b", "boundary"});
@@ -271,7 +297,7 @@ class Reader {
       return {coords, zonotope(t, prefix, d)};
     }
     fail(*t.get("type"), join(prefix, "type"),
-         fmt::format("expected \"box\", \"ball\", \"zonotope\" or \"hpolytope\", found \"{}\"", type));
+         fmt::format("expected \"box\", \"ball\" or \"zonotope\", found \"{}\"", type));
   }
 
   Index state_index(const toml::node& n, const std::string& field, const std::vector<std::string>& states) const {
@@ -312,21 +338,14 @@ class Reader {
     return p;
   }
 
-  static bool valid_name(const std::string& s) {
-    if (s.empty()) return false;
-    for (char c : s) {
-      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-      if (!ok) return false;
-    }
-    return true;
-  }
+  static bool valid_name(const std::string& s) { return valid_library_name(s); }
 
   reach::SetpointMode mode(const toml::table& t, std::size_t index, const std::vector<std::string>& states,
-                           std::string& name_out) const {
+                           const AnalysisSettings& settings, std::string& name_out) const {
     std::string prefix = fmt::format("mode[{}]", index);
     const toml::node& nn = require(t, "name", prefix, "the mode's name, a string of [A-Za-z0-9_]");
     const std::string name = string(nn, prefix + ".name");
-    if (!valid_name(name)) fail(nn, prefix + ".name", fmt::format("expected a name made of [A-Za-z0-9_], found \"{}\"", name));
+    if (!valid_name(name)) fail(nn, prefix + ".name", fmt::format("expected a name of 1 to {} characters [A-Za-z0-9_], found \"{}\"", kMaxNameLength, name));
     name_out = name;
     prefix = fmt::format("mode[{}]", name);
     check_keys(t, prefix, {"name", "description", "tracked", "references", "equilibrium", "dynamics", "initial", "constraints"});
@@ -461,7 +480,7 @@ class Reader {
                              shift,
                              std::move(constraints)};
     try {
-      reach::validate(mode);
+      validate_library_mode(mode, settings);
     } catch (const std::invalid_argument& e) {
       fail(t, prefix, fmt::format("expected a valid mode: {}", e.what()));
     }
@@ -496,7 +515,7 @@ class Reader {
     for (std::size_t i = 0; i < sa.size(); ++i) {
       const std::string f = fmt::format("states[{}]", i);
       const std::string s = string(sa[i], f);
-      if (!valid_name(s)) fail(sa[i], f, fmt::format("expected a name made of [A-Za-z0-9_], found \"{}\"", s));
+      if (!valid_name(s)) fail(sa[i], f, fmt::format("expected a name of 1 to {} characters [A-Za-z0-9_], found \"{}\"", kMaxNameLength, s));
       for (const auto& prev : lib.states) {
         if (prev == s) fail(sa[i], f, fmt::format("expected distinct state names, \"{}\" appears twice", s));
       }
@@ -518,7 +537,9 @@ class Reader {
       positive("pair_horizon", lib.analysis.pair_horizon, true);
       if (const toml::node* x = at.get("max_order")) {
         const long v = integer(*x, "analysis.max_order");
-        if (v < 1 || v > 1000) fail(*x, "analysis.max_order", fmt::format("expected an integer in [1, 1000], found {}", v));
+        if (v < kMinMaxOrder || v > kMaxMaxOrder) {
+          fail(*x, "analysis.max_order", fmt::format("expected an integer in [{}, {}], found {}", kMinMaxOrder, kMaxMaxOrder, v));
+        }
         lib.analysis.tube.max_order = static_cast<int>(v);
       }
       if (const toml::node* x = at.get("product_cover")) lib.analysis.product_cover = boolean(*x, "analysis.product_cover");
@@ -530,7 +551,7 @@ class Reader {
     for (std::size_t i = 0; i < ma.size(); ++i) {
       const toml::table& mt = table(ma[i], fmt::format("mode[{}]", i));
       std::string name;
-      reach::SetpointMode m = mode(mt, i, lib.states, name);
+      reach::SetpointMode m = mode(mt, i, lib.states, lib.analysis, name);
       if (auto it = seen.find(name); it != seen.end()) {
         fail(*mt.get("name"), fmt::format("mode[{}].name", name),
              fmt::format("expected a unique mode name, \"{}\" is already mode number {}", name, it->second + 1));
@@ -547,94 +568,16 @@ class Reader {
 
 }  // namespace
 
-namespace {
-
-bool bare_key_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-}
-
-/// toml++ 3.3 asserts (undefined behaviour under NDEBUG) on a table header whose first key
-/// character is neither a bare-key character nor a quote, e.g. `[$a]` (found by the fuzz
-/// target). Such a header is a syntax error: report it before the parser sees it (and
-/// non-ASCII characters outside strings and comments, see below). The scan
-/// skips strings and comments and only looks at '[' that start a line outside any value.
-void check_table_headers(std::string_view t, const std::string& file) {
-  std::size_t i = 0, line = 1, col = 1;
-  int depth = 0;
-  bool line_start = true;
-  auto advance = [&](std::size_t k) {
-    for (std::size_t e = std::min(i + k, t.size()); i < e; ++i) {
-      if (t[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-  };
-  while (i < t.size()) {
-    const char c = t[i];
-    if (c == '\n') {
-      advance(1);
-      line_start = true;
-      continue;
-    }
-    if (c == ' ' || c == '\t' || c == '\r') {
-      advance(1);
-      continue;
-    }
-    if (c == '#') {
-      while (i < t.size() && t[i] != '\n') advance(1);
-      continue;
-    }
-    if (c == '"' || c == '\'') {
-      const bool multi = t.substr(i, 3) == std::string(3, c);
-      const std::string close = multi ? std::string(3, c) : std::string(1, c);
-      advance(close.size());
-      while (i < t.size() && t.substr(i, close.size()) != close) {
-        if (!multi && t[i] == '\n') break;
-        advance(c == '"' && t[i] == '\\' ? 2 : 1);
-      }
-      advance(close.size());
-      line_start = false;
-      continue;
-    }
-    if (c == '[' && line_start && depth == 0) {
-      const std::size_t l = line, k = col;
-      advance(t.substr(i, 2) == "[[" ? 2 : 1);
-      while (i < t.size() && (t[i] == ' ' || t[i] == '\t')) advance(1);
-      if (i >= t.size() || !(bare_key_char(t[i]) || t[i] == '"' || t[i] == '\'')) {
-        throw LoadError(file, static_cast<long>(l), static_cast<long>(k), "syntax",
-                        "expected valid TOML: a table header [name] or [[name]] starting with a bare key (A-Za-z0-9_-) or a quoted key");
-      }
-      while (i < t.size() && t[i] != ']' && t[i] != '\n') {
-        if (static_cast<unsigned char>(t[i]) >= 0x80) {
-          throw LoadError(file, static_cast<long>(line), static_cast<long>(col), "syntax",
-                          "expected valid TOML: non-ASCII characters are only allowed inside string values and comments");
-        }
-        advance(1);
-      }
-      line_start = false;
-      continue;
-    }
-    if (static_cast<unsigned char>(c) >= 0x80) {
-      // toml++ 3.3 also reaches an unreachable branch classifying some non-ASCII characters
-      // as whitespace (found by the fuzz target); outside strings and comments TOML allows none.
-      throw LoadError(file, static_cast<long>(line), static_cast<long>(col), "syntax",
-                      "expected valid TOML: non-ASCII characters are only allowed inside string values and comments");
-    }
-    if (c == '[' || c == '{') ++depth;
-    if ((c == ']' || c == '}') && depth > 0) --depth;
-    line_start = false;
-    advance(1);
-  }
-}
-
-}  // namespace
-
 ModeLibrary load_library_from_string(std::string_view toml_text, std::string_view source_name) {
   const std::string file(source_name);
-  check_table_headers(toml_text, file);
+  // A UTF-8 byte-order mark is allowed by TOML and written by some editors.
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (toml_text.substr(0, kBom.size()) == kBom) toml_text.remove_prefix(kBom.size());
+  if (toml_text.size() > kMaxLibraryBytes) {
+    throw LoadError(file, 0, 0, "file", fmt::format("expected a mode library of at most {} MiB, found {} bytes", kMaxLibraryBytes >> 20,
+                                                    toml_text.size()));
+  }
+  detail::prescan_toml(toml_text, file);
   toml::table root;
   try {
     root = toml::parse(toml_text, source_name);
@@ -646,12 +589,32 @@ ModeLibrary load_library_from_string(std::string_view toml_text, std::string_vie
 }
 
 ModeLibrary load_library(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path.string(), 0, 0, "file", "expected a readable mode library file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw LoadError(path.string(), 0, 0, "file", "expected a readable mode library file (read error)");
-  return load_library_from_string(text.str(), path.string());
+  const std::string file = path.string();
+  auto fail = [&](const std::string& what) -> void { throw LoadError(file, 0, 0, "file", what); };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) fail(fmt::format("expected a readable mode library file: {}", std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) fail(fmt::format("expected a readable mode library file: {}", std::strerror(errno)));
+  if (S_ISDIR(st.st_mode)) fail("expected a mode library file, found a directory");
+  if (!S_ISREG(st.st_mode)) fail("expected a regular mode library file, found a device, FIFO or socket");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxLibraryBytes) {
+    fail(fmt::format("expected a mode library of at most {} MiB, found {} bytes", kMaxLibraryBytes >> 20, st.st_size));
+  }
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t r = ::read(fd, text.data() + got, text.size() - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) fail(fmt::format("expected a readable mode library file (read error: {})", std::strerror(errno)));
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  text.resize(got);
+  return load_library_from_string(text, file);
 }
 
 }  // namespace switchyard::graph

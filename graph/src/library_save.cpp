@@ -1,6 +1,7 @@
 // Writing mode libraries in the TOML format of docs/mode-library-format.md.
 
 #include <switchyard/graph/library.hpp>
+#include <switchyard/graph/output_file.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -92,6 +93,7 @@ void blocks(std::string& out, const std::string& table, const ProductSet& p, con
 
 std::string library_to_toml(const ModeLibrary& lib) {
   if (lib.modes.empty()) throw std::invalid_argument("save_library: expected at least one mode");
+  validate_analysis(lib.analysis);
   std::vector<std::string> states = lib.states.empty() ? lib.modes.front().state_names : lib.states;
   std::string out;
   out += "# switchyard mode library, format 1 (docs/mode-library-format.md).\n";
@@ -109,17 +111,12 @@ std::string library_to_toml(const ModeLibrary& lib) {
                      num(lib.analysis.pair_horizon), lib.analysis.product_cover ? "true" : "false");
   for (std::size_t q = 0; q < lib.modes.size(); ++q) {
     const reach::SetpointMode& m = lib.modes[q];
-    reach::validate(m);
+    validate_library_mode(m, lib.analysis);
     if (m.state_names != states) {
       throw std::invalid_argument(fmt::format("save_library: mode {} has other state names than the library", m.name));
     }
     for (std::size_t p = 0; p < q; ++p) {
       if (lib.modes[p].name == m.name) throw std::invalid_argument(fmt::format("save_library: duplicate mode name {}", m.name));
-    }
-    for (char c : m.name) {
-      if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_')) {
-        throw std::invalid_argument(fmt::format("save_library: mode name \"{}\" must be made of [A-Za-z0-9_]", m.name));
-      }
     }
     out += fmt::format("\n# ---- mode {} of {}: {} ----\n[[mode]]\nname = {}\n", q + 1, lib.modes.size(), m.name, toml_string(m.name));
     out += fmt::format("tracked = {}\n", names(m.tracked, states));
@@ -156,40 +153,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-  if (path == "-") {
-    write(std::cout);
-    std::cout.flush();
-    if (!std::cout) throw std::runtime_error("could not write to standard output");
-    return;
-  }
-  std::random_device rd;
-  const std::filesystem::path tmp = path.parent_path() / fmt::format(".{}.tmp{:08x}", path.filename().string(), rd());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {} (for {})", tmp.string(), path.string()));
-    try {
-      write(out);
-    } catch (...) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("error while writing {}", tmp.string()));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
-  }
+  OutputFile out(path);
+  write(out.stream());
+  out.commit();
 }
 
 void save_library(const ModeLibrary& library, const std::filesystem::path& path) {

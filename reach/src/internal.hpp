@@ -25,6 +25,10 @@ inline double gamma_n(Eigen::Index n) { return 1.01 * static_cast<double>(n + 2)
 /// A bound for underflow contributions in an n-term dot product.
 inline double underflow_pad(Eigen::Index n) { return static_cast<double>(n + 1) * std::numeric_limits<double>::denorm_min() * 4.0; }
 
+inline constexpr double kMaxMagnitude = kMaxModeMagnitude;
+/// Throws std::invalid_argument when a finite number of the mode exceeds kMaxMagnitude.
+void check_magnitudes(const SetpointMode& mode);
+
 /// For each state coordinate: its position in `tracked` or −1.
 std::vector<Eigen::Index> tracked_position(const SetpointMode& mode);
 

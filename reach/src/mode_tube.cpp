@@ -1,5 +1,6 @@
 // The reach tube of one mode. Representation and soundness argument: docs/reach.md, "Tubes".
 #include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/tube_limits.hpp>
 
 #include "set_stream.hpp"
 #include <switchyard/sets/small_product.hpp>
@@ -547,10 +548,7 @@ Zonotope ModeTube::disturbance_set(std::size_t sample) const {
 
 ModeTube mode_tube(const SetpointMode& mode, const TubeOptions& opt) {
   validate(mode);
-  if (!(opt.step > 0) || !std::isfinite(opt.step)) throw std::invalid_argument("mode_tube: step must be finite and > 0");
-  if (!(opt.horizon > 0)) throw std::invalid_argument("mode_tube: horizon must be > 0");
-  if (opt.max_order < 2) throw std::invalid_argument("mode_tube: max_order must be >= 2");
-  if (opt.ball_generators < 2) throw std::invalid_argument("mode_tube: ball_generators must be >= 2");
+  check_tube_limits(mode, opt);
   const double delta = opt.step;
   const Eigen::Index k = static_cast<Eigen::Index>(mode.tracked.size());
   const Eigen::Index m = mode.reference_dim();

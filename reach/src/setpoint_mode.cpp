@@ -263,6 +263,7 @@ void validate(const SetpointMode& mode) {
     const bool ok = std::holds_alternative<Box>(e.set) || std::holds_alternative<HPolytope>(e.set);
     if (!ok) fail(mode, "constraint blocks must be Box or HPolytope");
   }
+  detail::check_magnitudes(mode);
 }
 
 }  // namespace switchyard::reach

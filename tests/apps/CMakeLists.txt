@@ -60,3 +60,12 @@ endif()
 # The synthetic library's edge density needs a full graph build of its 4 modes (well under a
 # second since reach's quick rejections; it took minutes before and ran with the long suite).
 set_tests_properties(cli_synth cli_synth_graph PROPERTIES LABELS "cli")
+
+# --- a hostile user: generated bad flags and paths, signals mid-write, write errors ------------
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_hostile COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli.py ${SY} ${EX} ${OUT}/hostile --quick)
+  set_tests_properties(cli_hostile PROPERTIES LABELS "unit;cli" TIMEOUT 900)
+  add_test(NAME cli_hostile_long COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli.py ${SY} ${EX} ${OUT}/hostile-long)
+  set_tests_properties(cli_hostile_long PROPERTIES LABELS "long;cli" TIMEOUT 1800)
+endif()

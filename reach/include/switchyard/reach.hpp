@@ -8,3 +8,4 @@
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/reach/simulate.hpp>
 #include <switchyard/reach/sweep.hpp>
+#include <switchyard/reach/tube_limits.hpp>

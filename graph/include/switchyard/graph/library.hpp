@@ -42,6 +42,25 @@ struct ModeLibrary {
   std::size_t index_of(std::string_view mode_name) const;
 };
 
+/// Limits of a library file, checked before the work (docs/mode-library-format.md, "Limits").
+inline constexpr std::size_t kMaxLibraryBytes = std::size_t{256} << 20;  ///< file size
+inline constexpr std::size_t kMaxNameLength = 128;                       ///< state and mode names
+
+inline constexpr int kMinMaxOrder = 2;     ///< analysis.max_order range (reach needs >= 2)
+inline constexpr int kMaxMaxOrder = 1000;
+
+/// Whether `s` is a valid state or mode name: 1 to kMaxNameLength characters [A-Za-z0-9_].
+bool valid_library_name(std::string_view s);
+/// The settings' ranges: step and horizon finite and > 0, pair_horizon > 0 (inf allowed),
+/// max_order in [kMinMaxOrder, kMaxMaxOrder]. Throws std::invalid_argument naming the setting.
+void validate_analysis(const AnalysisSettings& settings);
+/// What every mode of a library obeys, beyond reach::validate (which it runs): a valid name,
+/// initial-set blocks of type box, ball or zonotope (a tube's initial error set is built from
+/// these), and a tube within reach::TubeLimits under `settings` (reach::check_tube_limits),
+/// so that a mode that loads is one whose tube is computed. load_library checks it for every
+/// mode (with the file position), save_library before it writes. Throws std::invalid_argument.
+void validate_library_mode(const reach::SetpointMode& mode, const AnalysisSettings& settings);
+
 /// A malformed library file. what() is `file:line:column: field: what was expected`.
 class LoadError : public std::invalid_argument {
  public:
@@ -75,7 +94,9 @@ std::string library_to_toml(const ModeLibrary& library);
 /// std::runtime_error (I/O).
 void save_library(const ModeLibrary& library, const std::filesystem::path& path);
 
-/// Writes `content` to `path` atomically (temporary file + rename). "-" means standard output.
+/// Writes `content` to `path` atomically (an OutputFile committed at once: temporary file +
+/// rename, permissions of a replaced file kept). "-" means standard output. Throws OutputError
+/// (output_file.hpp, a std::runtime_error) with the OS reason.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 /// The same for content that `write` streams (it must leave the stream good unless it failed).
 void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);

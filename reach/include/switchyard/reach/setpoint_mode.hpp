@@ -60,9 +60,14 @@ struct SetpointMode {
   }
 };
 
+/// The largest finite number a mode may hold (validate): tubes and pair analyses multiply and
+/// add such numbers a few dozen times, which stays far from overflow.
+inline constexpr double kMaxModeMagnitude = 1e100;
+
 /// Throws std::invalid_argument naming the mode and the field when the mode is malformed:
 /// dimension mismatches, NaN/inf where finite numbers are needed, A not Hurwitz (with its
-/// spectral abscissa), an initial set that bounds a free coordinate, an empty set.
+/// spectral abscissa), an initial set that bounds a free coordinate, an empty set, a finite
+/// number larger than 1e100 in absolute value (so that no analysis overflows).
 void validate(const SetpointMode& mode);
 
 }  // namespace switchyard::reach

@@ -1,0 +1,60 @@
+// switchyard check: load and validate a library, compute every mode's tube, print a summary.
+
+#include <atomic>
+#include <chrono>
+
+#include <tbb/parallel_for.h>
+
+#include "cli.hpp"
+
+namespace switchyard::cli {
+
+namespace sg = switchyard::graph;
+namespace sr = switchyard::reach;
+
+namespace {
+
+struct CheckArgs {
+  std::string library;
+  AnalysisFlags analysis;
+};
+
+int run_check(const CheckArgs& a) {
+  const Out out;
+  const sg::ModeLibrary lib = load(a.library);
+  const sg::BuildOptions o = a.analysis.options(lib);
+  out("{}: {} modes over [{}]: {}\n", a.library, lib.modes.size(), fmt::join(lib.states, ", "), fmt::join(lib.mode_names(), ", "));
+  // The tubes are what `graph` computes first: a library that check accepts is one whose
+  // tubes exist. Any failure here is a bug of the loader's limits, reported with the mode.
+  std::vector<std::string> failures(lib.modes.size());
+  Progress progress(fmt::format("computing {} tubes", lib.modes.size()));
+  std::atomic<std::size_t> done{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  tbb::parallel_for(std::size_t{0}, lib.modes.size(), [&](std::size_t q) {
+    try {
+      (void)sr::mode_tube(lib.modes[q], o.tube);
+    } catch (const std::exception& e) {
+      failures[q] = e.what();
+    }
+    progress(++done, lib.modes.size());
+  });
+  progress.finish();
+  for (std::size_t q = 0; q < failures.size(); ++q) {
+    if (!failures[q].empty()) throw ExitWith{kBadLibrary, fmt::format("{}: mode[{}]: its tube cannot be computed: {}", a.library, lib.modes[q].name, failures[q])};
+  }
+  out("tubes: {} computed in {:.3f} s (step {:.6g} s, horizon {:.6g} s, max_order {})\n", lib.modes.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), o.tube.step, o.tube.horizon, o.tube.max_order);
+  return kOk;
+}
+
+}  // namespace
+
+Command add_check_command(CLI::App& app) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand("check", "load and validate a mode library, compute its tubes, print a summary");
+  cmd->add_option("library", a->library, "mode library file (TOML)")->required();
+  a->analysis.add(cmd);
+  return {cmd, [a] { return run_check(*a); }};
+}
+
+}  // namespace switchyard::cli
