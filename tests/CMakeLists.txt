@@ -25,6 +25,7 @@ function(switchyard_test_suite name)
   endif()
 endfunction()
 
+switchyard_test_suite(supervisor DEPS switchyard::supervisor)
 switchyard_test_suite(sets DEPS switchyard::sets fmt::fmt)
 switchyard_test_suite(reach DEPS switchyard::reach fmt::fmt)
 switchyard_test_suite(graph DEPS switchyard::graph fmt::fmt)
