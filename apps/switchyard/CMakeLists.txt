@@ -1,5 +1,5 @@
 # The `switchyard` command line (docs/graph.md lists the subcommands and exit codes).
-add_executable(switchyard main.cpp)
+add_executable(switchyard main.cpp export_command.cpp)
 target_link_libraries(switchyard PRIVATE switchyard::graph CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb
   switchyard_flags ${SWITCHYARD_ALLOCATOR})
 # `switchyard paper` needs the helicopter example library; the CLI builds without it.

@@ -28,6 +28,8 @@
 #include <switchyard/reach/pair_analysis.hpp>
 #include <switchyard/sets/containment.hpp>
 
+#include "export_command.hpp"
+
 #if defined(SWITCHYARD_HAVE_HELICOPTER) && __has_include(<switchyard/helicopter/paper.hpp>)
 #include <switchyard/helicopter/paper.hpp>
 #define SWITCHYARD_PAPER 1
@@ -298,6 +300,8 @@ int run(int argc, char** argv) {
   std::string paper_out = "figures";
   paper_cmd->add_option("--out", paper_out, "output folder");
 
+  const switchyard::cli::ExportCommand export_cmd = switchyard::cli::add_export_command(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -492,6 +496,7 @@ int run(int argc, char** argv) {
     out("{}: {} modes over [{}]: {}\n", lib_path, lib.modes.size(), fmt::join(lib.states, ", "), fmt::join(lib.mode_names(), ", "));
     return kOk;
   }
+  if (export_cmd.command->parsed()) return export_cmd.run();
   if (paper_cmd->parsed()) {
 #ifdef SWITCHYARD_PAPER
     const int rc = switchyard::helicopter::run_paper(paper_out);

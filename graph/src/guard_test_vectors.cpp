@@ -81,8 +81,15 @@ Eigen::VectorXd sample_near_region(const reach::SetpointMode& mode, const Eigen:
     if (l != i) rest += a[l] * x(l);
   for (std::uint32_t j = 0; j < row.ref_count; ++j) rest += a[t.state_dim + j] * r(j);
   double xi = (row.bound - rest) / a[i];
-  const int steps = std::uniform_int_distribution<int>(-4, 4)(rng);
-  for (int s = 0; s < std::abs(steps); ++s) xi = std::nextafter(xi, steps > 0 ? HUGE_VAL : -HUGE_VAL);
+  if (std::uniform_int_distribution<int>(0, 1)(rng) == 0) {
+    const int steps = std::uniform_int_distribution<int>(-4, 4)(rng);
+    for (int s = 0; s < std::abs(steps); ++s) xi = std::nextafter(xi, steps > 0 ? HUGE_VAL : -HUGE_VAL);
+  } else {
+    // Just beyond the rounding: a relative offset ±10^-k, k in [9, 15], with the row's scale.
+    const double scale = std::max(std::fabs(xi), std::fabs(row.bound / a[i])) + 1e-300;
+    const double k = std::uniform_real_distribution<double>(9.0, 15.0)(rng);
+    xi += (std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0) * scale * std::pow(10.0, -k);
+  }
   x(i) = xi;
   return x;
 }

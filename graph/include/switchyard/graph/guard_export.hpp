@@ -35,7 +35,8 @@ supervisor::GuardTable guard_table(const std::vector<reach::SetpointMode>& modes
 
 /// Test vectors for the exported code (docs/supervisor.md, "Test vectors"): `count` queries
 /// on states sampled around each set (inside, outside, and on or next to a row's boundary:
-/// projected onto it, then moved by 0-4 nextafter steps), each with the supervisor's answer.
+/// projected onto it, then moved by 0-4 nextafter steps or a relative 10^-9..10^-15), each
+/// with the supervisor's answer.
 /// Line format: "I mode r... x... code", "C mode x... code", "T t r_from... r_to... x... code",
 /// "P step rule time x... code", numbers as hexadecimal floats.
 std::string guard_test_vectors(const std::vector<reach::SetpointMode>& modes, const supervisor::Supervisor& supervisor,
@@ -43,7 +44,8 @@ std::string guard_test_vectors(const std::vector<reach::SetpointMode>& modes, co
 
 /// A random state around S_i(r) (sample_initial_state scaled by a random factor in
 /// [0, spread] about its centre) and, with probability 1/2, moved onto the boundary of a
-/// random row of `region` and 0-4 nextafter steps beside it. The tests' sampler.
+/// random row of `region`, then 0-4 nextafter steps or a relative 10^-9..10^-15 beside it.
+/// The tests' sampler.
 Eigen::VectorXd sample_near_region(const reach::SetpointMode& mode, const Eigen::VectorXd& r,
                                    const supervisor::GuardTable& table, std::uint32_t region, double spread,
                                    std::mt19937_64& rng);

@@ -1,0 +1,152 @@
+#include "export_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <switchyard/graph.hpp>
+#include <switchyard/graph/guard_export.hpp>
+#include <switchyard/graph/guard_export_c.hpp>
+#include <switchyard/supervisor/guard_file.hpp>
+#include <switchyard/supervisor/supervisor.hpp>
+
+namespace switchyard::cli {
+namespace {
+
+namespace sg = switchyard::graph;
+using json = nlohmann::json;
+
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+struct Options {
+  std::string library, plan_path, lang = "c", out_dir, name = "sy_guards";
+  bool graph = false;
+  std::size_t vectors = 100000;
+  std::uint64_t seed = 1;
+};
+
+double bound_of(const json& v, double missing) { return v.is_null() ? missing : v.get<double>(); }
+
+/// A plan written by `switchyard plan --json`: sequence, references (r, allowed), switches
+/// (entry_time). Throws UsageError naming the field.
+sg::Plan read_plan_json(const std::string& path, const sg::ModeLibrary& lib) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(fmt::format("{}: expected a readable plan file (switchyard plan --json)", path));
+  json j;
+  try {
+    in >> j;
+  } catch (const json::exception& e) {
+    throw UsageError(fmt::format("{}: not JSON: {}", path, e.what()));
+  }
+  try {
+    if (!j.value("found", false)) throw UsageError(fmt::format("{}: found: expected a plan that was found", path));
+    sg::Plan p;
+    for (const json& r : j.at("references")) {
+      sg::PlanStep s;
+      s.mode = static_cast<std::uint32_t>(lib.index_of(r.at("mode").get<std::string>()));
+      const json& rv = r.at("r");
+      s.reference.resize(static_cast<Eigen::Index>(rv.size()));
+      for (std::size_t k = 0; k < rv.size(); ++k) s.reference(static_cast<Eigen::Index>(k)) = rv.at(k).get<double>();
+      if (s.reference.size() != lib.modes[s.mode].reference_dim())
+        throw UsageError(fmt::format("{}: references: mode {} expects {} components", path, lib.modes[s.mode].name,
+                                     lib.modes[s.mode].reference_dim()));
+      const json& a = r.at("allowed");
+      Eigen::VectorXd lo(s.reference.size()), hi(s.reference.size());
+      for (Eigen::Index k = 0; k < lo.size(); ++k) {
+        lo(k) = bound_of(a.at("lower").at(static_cast<std::size_t>(k)), -std::numeric_limits<double>::infinity());
+        hi(k) = bound_of(a.at("upper").at(static_cast<std::size_t>(k)), std::numeric_limits<double>::infinity());
+      }
+      s.allowed = Box(lo, hi, a.at("boundary").get<std::string>() == "open" ? Boundary::Open : Boundary::Closed);
+      p.steps.push_back(std::move(s));
+    }
+    for (const json& w : j.at("switches")) {
+      sg::PlanSwitch s;
+      s.from = static_cast<std::uint32_t>(lib.index_of(w.at("from").get<std::string>()));
+      s.to = static_cast<std::uint32_t>(lib.index_of(w.at("to").get<std::string>()));
+      s.entry_lower = w.at("entry_time").at(0).get<double>();
+      s.entry_upper = w.at("entry_time").at(1).get<double>();
+      s.condition = w.value("condition", "");
+      p.switches.push_back(std::move(s));
+    }
+    if (p.steps.empty() || p.switches.size() + 1 != p.steps.size())
+      throw UsageError(fmt::format("{}: expected one switch fewer than references", path));
+    for (std::size_t k = 0; k < p.switches.size(); ++k)
+      if (p.switches[k].from != p.steps[k].mode || p.switches[k].to != p.steps[k + 1].mode)
+        throw UsageError(fmt::format("{}: switches[{}]: expected {} -> {}", path, k, lib.modes[p.steps[k].mode].name,
+                                     lib.modes[p.steps[k + 1].mode].name));
+    return p;
+  } catch (const json::exception& e) {
+    throw UsageError(fmt::format("{}: expected a plan as written by switchyard plan --json: {}", path, e.what()));
+  }
+}
+
+int run_export(const Options& o) {
+  sg::ModeLibrary lib;
+  try {
+    lib = sg::load_library(o.library);
+  } catch (const sg::LoadError& e) {
+    std::fprintf(stderr, "switchyard: %s\n", e.what());
+    return 3;
+  }
+  try {
+    if (o.graph == !o.plan_path.empty()) throw UsageError("export: give exactly one of --plan PLAN.json and --graph");
+    supervisor::GuardTable table;
+    if (o.graph) {
+      const sg::BuiltGraph b = sg::build_graph(lib);
+      table = sg::guard_table(lib.modes, b.graph);
+    } else {
+      table = sg::guard_table(lib.modes, read_plan_json(o.plan_path, lib));
+    }
+    const supervisor::Supervisor sup(table);
+    const std::filesystem::path dir(o.out_dir);
+    std::filesystem::create_directories(dir);
+    if (o.lang == "c") {
+      const sg::CGuardCode code = sg::guard_c_code(sup.table(), o.name);
+      sg::write_file_atomically(dir / (o.name + ".h"), code.header);
+      sg::write_file_atomically(dir / (o.name + ".c"), code.source);
+      sg::write_file_atomically(dir / (o.name + ".vectors"), sg::guard_test_vectors(lib.modes, sup, o.vectors, o.seed));
+    }
+    sg::write_file_atomically(dir / (o.name + ".guards"), supervisor::format_guard_file(sup.table()));
+    std::printf("guards: %zu modes, %zu transitions, %zu plan steps, %zu rows -> %s\n", sup.mode_count(),
+                sup.transition_count(), sup.plan_length(), sup.table().rows.size(), dir.string().c_str());
+    return 0;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "switchyard: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "switchyard: %s\n", e.what());
+    return 2;
+  }
+}
+
+}  // namespace
+
+ExportCommand add_export_command(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  ExportCommand c;
+  c.command = app.add_subcommand("export", "write the guards of a plan or graph for the on-line supervisor (docs/supervisor.md)");
+  c.command->add_option("library", o->library, "mode library file (TOML)")->required();
+  c.command->add_option("--plan", o->plan_path, "a plan written by `switchyard plan --json`");
+  c.command->add_flag("--graph", o->graph, "every transition of the library's consistent graph (built here)");
+  c.command->add_option("--lang", o->lang, "c: NAME.h, NAME.c, NAME.vectors and NAME.guards; guards (or bin): NAME.guards only")
+      ->check(CLI::IsMember({"c", "guards", "bin"}));
+  c.command->add_option("-o,--out", o->out_dir, "output folder")->required();
+  c.command->add_option("--name", o->name, "file stem (default sy_guards)");
+  c.command->add_option("--vectors", o->vectors, "number of test vectors for --lang c (default 100000)");
+  c.command->add_option("--seed", o->seed, "seed of the test vectors");
+  c.run = [o] { return run_export(*o); };
+  return c;
+}
+
+}  // namespace switchyard::cli
