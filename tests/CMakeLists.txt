@@ -40,3 +40,17 @@ if(SWITCHYARD_BUILD_APPS)
     add_subdirectory(apps)
   endif()
 endif()
+
+# The exported C guards against the C++ supervisor (docs/supervisor.md): the system C compiler
+# builds them in strict C99 and they must decide every test vector identically.
+find_program(SWITCHYARD_SYSTEM_CC NAMES cc gcc clang)
+if(SWITCHYARD_BUILD_APPS AND TARGET switchyard AND SWITCHYARD_SYSTEM_CC)
+  set(sc ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_c)
+  add_test(NAME supervisor_c_helicopter_plan COMMAND ${CMAKE_COMMAND} -DSY=$<TARGET_FILE:switchyard> -DCC=${SWITCHYARD_SYSTEM_CC}
+    -DLIB=${PROJECT_SOURCE_DIR}/apps/helicopter/helicopter.toml -DPLAN_FROM=hover -DPLAN_TO=ascend
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/helicopter -DSRC=${sc} -P ${sc}/export_c.cmake)
+  add_test(NAME supervisor_c_three_modes_graph COMMAND ${CMAKE_COMMAND} -DSY=$<TARGET_FILE:switchyard> -DCC=${SWITCHYARD_SYSTEM_CC}
+    -DLIB=${PROJECT_SOURCE_DIR}/examples/three-modes.toml -DGRAPH=ON
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/three-modes -DSRC=${sc} -P ${sc}/export_c.cmake)
+  set_tests_properties(supervisor_c_helicopter_plan supervisor_c_three_modes_graph PROPERTIES LABELS "unit;cli")
+endif()

@@ -53,21 +53,20 @@ sg::Plan read_plan_json(const std::string& path, const sg::ModeLibrary& lib) {
     if (!j.value("found", false)) throw UsageError(fmt::format("{}: found: expected a plan that was found", path));
     sg::Plan p;
     for (const json& r : j.at("references")) {
-      sg::PlanStep s;
-      s.mode = static_cast<std::uint32_t>(lib.index_of(r.at("mode").get<std::string>()));
+      const auto mode = static_cast<std::uint32_t>(lib.index_of(r.at("mode").get<std::string>()));
       const json& rv = r.at("r");
-      s.reference.resize(static_cast<Eigen::Index>(rv.size()));
-      for (std::size_t k = 0; k < rv.size(); ++k) s.reference(static_cast<Eigen::Index>(k)) = rv.at(k).get<double>();
-      if (s.reference.size() != lib.modes[s.mode].reference_dim())
-        throw UsageError(fmt::format("{}: references: mode {} expects {} components", path, lib.modes[s.mode].name,
-                                     lib.modes[s.mode].reference_dim()));
+      Eigen::VectorXd ref(static_cast<Eigen::Index>(rv.size()));
+      for (std::size_t k = 0; k < rv.size(); ++k) ref(static_cast<Eigen::Index>(k)) = rv.at(k).get<double>();
+      if (ref.size() != lib.modes[mode].reference_dim())
+        throw UsageError(fmt::format("{}: references: mode {} expects {} components", path, lib.modes[mode].name,
+                                     lib.modes[mode].reference_dim()));
       const json& a = r.at("allowed");
-      Eigen::VectorXd lo(s.reference.size()), hi(s.reference.size());
+      Eigen::VectorXd lo(ref.size()), hi(ref.size());
       for (Eigen::Index k = 0; k < lo.size(); ++k) {
         lo(k) = bound_of(a.at("lower").at(static_cast<std::size_t>(k)), -std::numeric_limits<double>::infinity());
         hi(k) = bound_of(a.at("upper").at(static_cast<std::size_t>(k)), std::numeric_limits<double>::infinity());
       }
-      s.allowed = Box(lo, hi, a.at("boundary").get<std::string>() == "open" ? Boundary::Open : Boundary::Closed);
+      sg::PlanStep s{mode, ref, Box(lo, hi, a.at("boundary").get<std::string>() == "open" ? Boundary::Open : Boundary::Closed)};
       p.steps.push_back(std::move(s));
     }
     for (const json& w : j.at("switches")) {

@@ -28,6 +28,11 @@ void array(std::string& out, const char* type, const char* name, const std::vect
 
 // The queries, operation for operation as supervisor/src/row_sign.hpp and supervisor.cpp.
 constexpr const char* kQueries = R"C(
+/* The sizes as objects: comparisons with a macro 0 would draw -Wtype-limits. */
+static const uint32_t sy_n_modes = SY_MODE_COUNT;
+static const uint32_t sy_n_transitions = SY_TRANSITION_COUNT;
+static const uint32_t sy_n_steps = SY_PLAN_LENGTH;
+
 static int sy_row_sign(const sy_row* row, const double* x, const double* r) {
   const double* a = sy_coefficients + row->coef;
   double s = 0.0, t = 0.0, rabs = 0.0, terms, e;
@@ -89,13 +94,13 @@ static int sy_region_membership(uint32_t region, const double* r, const double* 
   return all_hold ? SY_INSIDE : SY_UNDECIDED;
 }
 
-uint32_t sy_mode_ref_dim(uint32_t mode) { return mode < SY_MODE_COUNT ? sy_modes[mode].ref_dim : 0u; }
-const char* sy_mode_name(uint32_t mode) { return mode < SY_MODE_COUNT ? sy_modes[mode].name : ""; }
+uint32_t sy_mode_ref_dim(uint32_t mode) { return mode < sy_n_modes ? sy_modes[mode].ref_dim : 0u; }
+const char* sy_mode_name(uint32_t mode) { return mode < sy_n_modes ? sy_modes[mode].name : ""; }
 
 int sy_initial_membership(uint32_t mode, const double* r, const double* x) {
   const sy_mode* m;
   uint32_t j;
-  if (mode >= SY_MODE_COUNT || !sy_finite_state(x)) return SY_UNDECIDED;
+  if (mode >= sy_n_modes || !sy_finite_state(x)) return SY_UNDECIDED;
   m = &sy_modes[mode];
   for (j = 0; j < m->ref_dim; ++j)
     if (!isfinite(r[j])) return SY_UNDECIDED;
@@ -104,19 +109,19 @@ int sy_initial_membership(uint32_t mode, const double* r, const double* x) {
 }
 
 int sy_constraint_membership(uint32_t mode, const double* x) {
-  if (mode >= SY_MODE_COUNT || !sy_finite_state(x)) return SY_UNDECIDED;
+  if (mode >= sy_n_modes || !sy_finite_state(x)) return SY_UNDECIDED;
   if (sy_modes[mode].constraints == SY_NONE) return SY_INSIDE;
   return sy_region_membership(sy_modes[mode].constraints, 0, x);
 }
 
 int sy_reference_allowed(uint32_t mode, const double* r) {
-  return mode < SY_MODE_COUNT && sy_box_contains(sy_modes[mode].references, r);
+  return mode < sy_n_modes && sy_box_contains(sy_modes[mode].references, r);
 }
 
 int sy_check_transition(uint32_t transition, const double* r_from, const double* r_to, const double* x) {
   const sy_transition* tr;
   const sy_mode* target;
-  if (transition >= SY_TRANSITION_COUNT || !sy_finite_state(x)) return SY_INVALID_INPUT;
+  if (transition >= sy_n_transitions || !sy_finite_state(x)) return SY_INVALID_INPUT;
   tr = &sy_transitions[transition];
   if (!sy_box_contains(tr->from_refs, r_from)) return SY_SOURCE_REFERENCE_OUTSIDE;
   if (!sy_box_contains(tr->to_refs, r_to)) return SY_TARGET_REFERENCE_OUTSIDE;
@@ -126,21 +131,21 @@ int sy_check_transition(uint32_t transition, const double* r_from, const double*
 }
 
 uint32_t sy_transition_from(uint32_t transition) {
-  return transition < SY_TRANSITION_COUNT ? sy_transitions[transition].from : SY_NONE;
+  return transition < sy_n_transitions ? sy_transitions[transition].from : SY_NONE;
 }
 uint32_t sy_transition_to(uint32_t transition) {
-  return transition < SY_TRANSITION_COUNT ? sy_transitions[transition].to : SY_NONE;
+  return transition < sy_n_transitions ? sy_transitions[transition].to : SY_NONE;
 }
 
-uint32_t sy_plan_mode(uint32_t step) { return step < SY_PLAN_LENGTH ? sy_plan_steps[step].mode : SY_NONE; }
+uint32_t sy_plan_mode(uint32_t step) { return step < sy_n_steps ? sy_plan_steps[step].mode : SY_NONE; }
 const double* sy_plan_reference(uint32_t step) {
-  return step < SY_PLAN_LENGTH ? sy_ref_values + sy_plan_steps[step].reference : 0;
+  return step < sy_n_steps ? sy_ref_values + sy_plan_steps[step].reference : 0;
 }
 
 int sy_check_plan_switch(uint32_t step, int rule, double time_in_step, const double* x) {
   const sy_mode* target;
-  if (step >= SY_PLAN_LENGTH || !sy_finite_state(x) || isnan(time_in_step)) return SY_INVALID_INPUT;
-  if (step + 1u == SY_PLAN_LENGTH) return SY_LAST_STEP;
+  if (step >= sy_n_steps || !sy_finite_state(x) || isnan(time_in_step)) return SY_INVALID_INPUT;
+  if (step + 1u == sy_n_steps) return SY_LAST_STEP;
   target = &sy_modes[sy_plan_steps[step + 1u].mode];
   if (target->initial == SY_NONE || !sy_regions[target->initial].available) return SY_GUARD_MISSING;
   if (rule == SY_AFTER_ENTRY_TIME && !(time_in_step >= sy_plan_switches[step].entry_upper)) return SY_TOO_EARLY;
@@ -153,7 +158,7 @@ int sy_plan_reset(sy_plan_executor* ex, int rule, double t0, const double* x0) {
   ex->step = 0u;
   ex->entered = t0;
   ex->rule = rule;
-  if (SY_PLAN_LENGTH == 0u) return SY_UNDECIDED;
+  if (sy_n_steps == 0u) return SY_UNDECIDED;
   return sy_initial_membership(sy_plan_steps[0].mode, sy_ref_values + sy_plan_steps[0].reference, x0);
 }
 
@@ -163,7 +168,7 @@ sy_plan_report sy_plan_step(sy_plan_executor* ex, double t, const double* x) {
   rep.switched = 0;
   rep.step = ex->step;
   rep.overdue = 0;
-  if (SY_PLAN_LENGTH == 0u) {
+  if (sy_n_steps == 0u) {
     rep.refusal = SY_INVALID_INPUT;
     rep.constraints = SY_UNDECIDED;
     return rep;
@@ -262,8 +267,8 @@ typedef struct { uint32_t row_begin, row_end; unsigned char exact, available; } 
 typedef struct { uint32_t begin, dim; unsigned char open; } sy_box;
 typedef struct { const char* name; uint32_t ref_dim, references, initial, constraints; } sy_mode;
 typedef struct { uint32_t from, to, from_refs, to_refs; double entry_lower, entry_upper; uint32_t default_to_ref; } sy_transition;
-typedef struct { uint32_t mode, reference, allowed; } sy_plan_step;
-typedef struct { double entry_lower, entry_upper; } sy_plan_switch;
+typedef struct { uint32_t mode, reference, allowed; } sy_plan_step_entry;
+typedef struct { double entry_lower, entry_upper; } sy_plan_switch_entry;
 
 )C";
   array(c, "double", "sy_coefficients", t.coefficients, [](double v) { return c_double(v); }, "0.0");
@@ -285,10 +290,10 @@ typedef struct { double entry_lower, entry_upper; } sy_plan_switch;
     return fmt::format("{{{}u, {}u, {}u, {}u, {}, {}, {}u}}", x.from, x.to, x.from_refs, x.to_refs, c_double(x.entry_lower),
                        c_double(x.entry_upper), x.default_to_ref);
   }, "{0u, 0u, 0u, 0u, 0.0, 0.0, 0u}");
-  array(c, "sy_plan_step", "sy_plan_steps", t.plan_steps, [](const sv::GuardPlanStep& s) {
+  array(c, "sy_plan_step_entry", "sy_plan_steps", t.plan_steps, [](const sv::GuardPlanStep& s) {
     return fmt::format("{{{}u, {}u, {}u}}", s.mode, s.reference, s.allowed);
   }, "{0u, 0u, 0u}");
-  array(c, "sy_plan_switch", "sy_plan_switches", t.plan_switches, [](const sv::GuardPlanSwitch& s) {
+  array(c, "sy_plan_switch_entry", "sy_plan_switches", t.plan_switches, [](const sv::GuardPlanSwitch& s) {
     return fmt::format("{{{}, {}}}", c_double(s.entry_lower), c_double(s.entry_upper));
   }, "{0.0, 0.0}");
   c += kQueries;
