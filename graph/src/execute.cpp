@@ -1,13 +1,16 @@
 #include <switchyard/graph/execute.hpp>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
 
 #include <fmt/format.h>
 
+#include <switchyard/graph/guard_export.hpp>
 #include <switchyard/sets/containment.hpp>
+#include <switchyard/supervisor/supervisor.hpp>
 
 namespace switchyard::graph {
 
@@ -67,10 +70,14 @@ bool in_constraints(const reach::SetpointMode& mode, const Eigen::VectorXd& x) {
 }
 
 std::vector<reach::Stage> plan_stages(const ModeLibrary& lib, const Plan& plan, const ExecuteOptions& options) {
+  for (const PlanStep& step : plan.steps)
+    if (step.mode >= lib.modes.size()) throw std::invalid_argument("plan_stages: plan does not belong to this library");
+  // The switching decisions and the constraint checks are the on-line supervisor's, on the
+  // plan's guard table (docs/supervisor.md): what runs here is what would run on the target.
+  const auto sup = std::make_shared<const supervisor::Supervisor>(guard_table(lib.modes, plan));
   std::vector<reach::Stage> stages;
   for (std::size_t k = 0; k < plan.steps.size(); ++k) {
     const PlanStep& step = plan.steps[k];
-    if (step.mode >= lib.modes.size()) throw std::invalid_argument("plan_stages: plan does not belong to this library");
     const reach::SetpointMode* mode = &lib.modes[step.mode];
     std::function<Eigen::VectorXd(double)> w;
     if (options.disturbance) {
@@ -81,11 +88,18 @@ std::vector<reach::Stage> plan_stages(const ModeLibrary& lib, const Plan& plan, 
     s.mode = mode->name;
     s.timed_field = reach::error_dynamics_field(mode->dynamics.A, mode->dynamics.B, mode->tracked, mode->equilibrium(step.reference),
                                                 w, options.free_rate);
-    s.constraint = [mode](const Eigen::VectorXd& x) { return in_constraints(*mode, x); };
+    // X_i is left only when the supervisor proves the state outside (within rounding of the
+    // boundary counts as in, as in_constraints).
+    const std::uint32_t mode_index = step.mode;
+    s.constraint = [sup, mode_index](const Eigen::VectorXd& x) {
+      return sup->constraint_membership(mode_index, {x.data(), static_cast<std::size_t>(x.size())}) !=
+             supervisor::Membership::Outside;
+    };
     if (k + 1 < plan.steps.size()) {
-      const reach::SetpointMode* next = &lib.modes[plan.steps[k + 1].mode];
-      const Eigen::VectorXd rn = plan.steps[k + 1].reference;
-      s.enter_next = [next, rn](const Eigen::VectorXd& x) { return in_initial_set(*next, rn, x); };
+      s.enter_next = [sup, k](const Eigen::VectorXd& x) {
+        return sup->check_plan_switch(k, supervisor::SwitchRule::FirstEntry, 0.0,
+                                      {x.data(), static_cast<std::size_t>(x.size())}) == supervisor::Refusal::None;
+      };
       s.max_duration = plan.switches.at(k).entry_upper + options.slack;
     }
     stages.push_back(std::move(s));

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <switchyard/graph/consistent_graph.hpp>
+#include <switchyard/graph/execute.hpp>
 #include <switchyard/graph/library.hpp>
 #include <switchyard/helicopter/library.hpp>
 #include <switchyard/helicopter/paper.hpp>
@@ -206,5 +207,39 @@ TEST_CASE("helicopter: the library round-trips through the TOML format and the c
         CHECK(fd[k].set.generators().isApprox(cd[k].set.generators(), 1e-9));
       }
     }
+  }
+}
+
+// simulate_sequence decides its switches and constraint checks through the on-line supervisor
+// (switchyard::supervisor on the sequence's guard table). The switch times are those of the
+// direct set-membership tests it replaced (figures/paper-results.json before the supervisor:
+// 0 and 5.213100402963821 s at first entry; 20.76 and 111.14 s at the guaranteed entry times).
+TEST_CASE("helicopter: with the supervisor in the loop the switch times are the paper run's") {
+  const auto& r = results();
+  REQUIRE(r.run_first_entry.result.switch_times.size() == 2);
+  CHECK(r.run_first_entry.result.switch_times[0] == 0.0);
+  CHECK(r.run_first_entry.result.switch_times[1] == doctest::Approx(5.213100402963821).epsilon(1e-9));
+  REQUIRE(r.run_dwell.result.switch_times.size() == 2);
+  CHECK(r.run_dwell.result.switch_times[0] == doctest::Approx(20.76).epsilon(1e-9));
+  CHECK(r.run_dwell.result.switch_times[1] == doctest::Approx(111.14).epsilon(1e-9));
+  // Every switch state is inside the next initial set by the sets' own containment test.
+  const auto seq = paper_sequence();
+  for (const auto* run : {&r.run_first_entry, &r.run_dwell})
+    for (std::size_t k = 0; k < run->result.switch_states.size(); ++k) {
+      const auto& next = r.library.modes[static_cast<std::size_t>(seq[k + 1].kind)];
+      CHECK(graph::in_initial_set(next, seq[k + 1].reference, run->result.switch_states[k]));
+    }
+}
+
+TEST_SUITE("long") {
+  TEST_CASE("helicopter: Monte Carlo with the supervisor in the loop, 2000 runs, no violation") {
+    const auto& r = results();
+    MonteCarloOptions mc;
+    mc.runs = 2000;
+    mc.seed = 2026;
+    const MonteCarloTally t = monte_carlo(r.modes, paper_sequence(), mc);
+    INFO(t.first_failure);
+    CHECK(t.reached == 2000);
+    CHECK(t.violations == 0);
   }
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -10,6 +12,8 @@
 #include <tbb/parallel_for.h>
 
 #include <switchyard/graph/execute.hpp>
+#include <switchyard/graph/guard_export.hpp>
+#include <switchyard/supervisor/supervisor.hpp>
 
 namespace switchyard::helicopter {
 
@@ -19,6 +23,29 @@ const HelicopterMode& find_mode(const std::vector<HelicopterMode>& modes, ModeKi
   for (const auto& m : modes)
     if (m.kind == kind) return m;
   throw std::invalid_argument(fmt::format("simulate_sequence: mode {} was not built", mode_name(kind)));
+}
+
+/// The guard table of the four modes with `sequence` as its plan (each step allowed its mode's
+/// R_i; t* = the dwell of each switch for the Dwell rule, +inf otherwise: no overdue report).
+supervisor::GuardTable sequence_guards(const std::vector<HelicopterMode>& modes, const std::vector<SequenceStep>& sequence,
+                                       const NonlinearOptions& options) {
+  std::vector<reach::SetpointMode> setpoint_modes;
+  for (const auto& m : modes) setpoint_modes.push_back(m.mode);
+  graph::Plan plan;
+  for (std::size_t s = 0; s < sequence.size(); ++s) {
+    const auto it = std::find_if(modes.begin(), modes.end(), [&](const HelicopterMode& m) { return m.kind == sequence[s].kind; });
+    if (it == modes.end()) throw std::invalid_argument(fmt::format("simulate_sequence: mode {} was not built", mode_name(sequence[s].kind)));
+    const auto index = static_cast<std::uint32_t>(it - modes.begin());
+    plan.steps.push_back(graph::PlanStep{index, sequence[s].reference, it->mode.references});
+    if (s > 0) {
+      graph::PlanSwitch w;
+      w.from = plan.steps[s - 1].mode;
+      w.to = index;
+      w.entry_upper = options.rule == SwitchRule::Dwell ? options.dwell[s - 1] : std::numeric_limits<double>::infinity();
+      plan.switches.push_back(w);
+    }
+  }
+  return graph::guard_table(setpoint_modes, plan);
 }
 
 }  // namespace
@@ -36,6 +63,10 @@ NonlinearRun simulate_sequence(const std::vector<HelicopterMode>& modes, const s
   if (x0.size() != kStateDim) throw std::invalid_argument("simulate_sequence: x0 must be 8-D (x_ex)");
   if (options.rule == SwitchRule::Dwell && options.dwell.size() + 1 < sequence.size())
     throw std::invalid_argument("simulate_sequence: the Dwell rule needs one dwell per switch");
+  // The switching decisions and constraint checks are the on-line supervisor's, on a guard
+  // table of the four modes and this sequence (docs/supervisor.md).
+  const auto sup = std::make_shared<const supervisor::Supervisor>(sequence_guards(modes, sequence, options));
+  const auto rule = options.rule == SwitchRule::Dwell ? supervisor::SwitchRule::AfterEntryTime : supervisor::SwitchRule::FirstEntry;
   // The state is augmented with a clock (coordinate 8) for the Dwell rule.
   std::vector<reach::Stage> stages;
   double clock_at_switch = 0.0;
@@ -54,22 +85,19 @@ NonlinearRun simulate_sequence(const std::vector<HelicopterMode>& modes, const s
       out(kStateDim) = 1.0;
       return out;
     };
-    const reach::SetpointMode mode_i = hm.mode;
-    st.constraint = [mode_i](const Eigen::VectorXd& xa) { return graph::in_constraints(mode_i, xa.head(kStateDim)); };
+    const std::uint32_t mode_i = sup->table().plan_steps[s].mode;
+    st.constraint = [sup, mode_i](const Eigen::VectorXd& xa) {
+      return sup->constraint_membership(mode_i, {xa.data(), kStateDim}) != supervisor::Membership::Outside;
+    };
     if (s + 1 < sequence.size()) {
-      const reach::SetpointMode next = find_mode(modes, sequence[s + 1].kind).mode;
-      const Eigen::VectorXd rn = sequence[s + 1].reference;
-      if (options.rule == SwitchRule::Dwell) {
-        clock_at_switch += options.dwell[s];
-        const double due = clock_at_switch;
-        st.enter_next = [next, rn, due](const Eigen::VectorXd& xa) {
-          return xa(kStateDim) >= due && graph::in_initial_set(next, rn, xa.head(kStateDim));
-        };
-      } else {
-        st.enter_next = [next, rn](const Eigen::VectorXd& xa) {
-          return graph::in_initial_set(next, rn, xa.head(kStateDim));
-        };
-      }
+      // The time in the stage for the Dwell rule: the clock since the previous switch was due
+      // (the stage starts then when that switch happened on time, as in the paper's run).
+      const double stage_start = clock_at_switch;
+      if (options.rule == SwitchRule::Dwell) clock_at_switch += options.dwell[s];
+      st.enter_next = [sup, s, rule, stage_start](const Eigen::VectorXd& xa) {
+        return sup->check_plan_switch(s, rule, xa(kStateDim) - stage_start, {xa.data(), kStateDim}) ==
+               supervisor::Refusal::None;
+      };
       st.max_duration = options.max_stage_duration;
     } else {
       st.max_duration = options.final_dwell;

@@ -37,8 +37,11 @@ struct ExecuteOptions {
   double slack = 1.0;
 };
 
-/// One stage per plan step: the error dynamics of the mode around x*(r_i), switching when x
-/// enters S_{i+1}(r_{i+1}), the stage giving up after t* + slack, constraints X_i checked.
+/// One stage per plan step: the error dynamics of the mode around x*(r_i), switching when the
+/// on-line supervisor (switchyard::supervisor, on guard_table(library.modes, plan)) permits
+/// the switch into step i+1 (first entry: x ∈ S_{i+1}(r_{i+1}) proven on its guard), the stage
+/// giving up after t* + slack, X_i left when the supervisor proves x outside. Throws
+/// std::invalid_argument for a plan of another library or a reference outside its allowed set.
 std::vector<reach::Stage> plan_stages(const ModeLibrary& library, const Plan& plan, const ExecuteOptions& options = {});
 
 /// reach::simulate(plan_stages(...), x0).
