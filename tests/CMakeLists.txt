@@ -54,3 +54,9 @@ if(SWITCHYARD_BUILD_APPS AND TARGET switchyard AND SWITCHYARD_SYSTEM_CC)
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/three-modes -DSRC=${sc} -P ${sc}/export_c.cmake)
   set_tests_properties(supervisor_c_helicopter_plan supervisor_c_three_modes_graph PROPERTIES LABELS "unit;cli")
 endif()
+if(SWITCHYARD_BUILD_APPS AND TARGET switchyard AND SWITCHYARD_SYSTEM_CC)
+  add_test(NAME supervisor_c_takeoff_example COMMAND ${CMAKE_COMMAND} -DSY=$<TARGET_FILE:switchyard> -DCC=${SWITCHYARD_SYSTEM_CC}
+    -DLIB=${PROJECT_SOURCE_DIR}/apps/helicopter/helicopter.toml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/takeoff
+    -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/supervisor-c -P ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_c/takeoff_example.cmake)
+  set_tests_properties(supervisor_c_takeoff_example PROPERTIES LABELS "unit;cli")
+endif()

@@ -32,6 +32,7 @@ struct UsageError : std::invalid_argument {
 struct Options {
   std::string library, plan_path, lang = "c", out_dir, name = "sy_guards";
   bool graph = false;
+  bool dynamics = false;
   std::size_t vectors = 100000;
   std::uint64_t seed = 1;
 };
@@ -115,6 +116,11 @@ int run_export(const Options& o) {
       sg::write_file_atomically(dir / (o.name + ".h"), code.header);
       sg::write_file_atomically(dir / (o.name + ".c"), code.source);
       sg::write_file_atomically(dir / (o.name + ".vectors"), sg::guard_test_vectors(lib.modes, sup, o.vectors, o.seed));
+      if (o.dynamics) {
+        const sg::CGuardCode dyn = sg::dynamics_c_code(lib.modes, o.name);
+        sg::write_file_atomically(dir / (o.name + "_dynamics.h"), dyn.header);
+        sg::write_file_atomically(dir / (o.name + "_dynamics.c"), dyn.source);
+      }
     }
     sg::write_file_atomically(dir / (o.name + ".guards"), supervisor::format_guard_file(sup.table()));
     std::printf("guards: %zu modes, %zu transitions, %zu plan steps, %zu rows -> %s\n", sup.mode_count(),
@@ -144,6 +150,7 @@ ExportCommand add_export_command(CLI::App& app) {
   c.command->add_option("--name", o->name, "file stem (default sy_guards)");
   c.command->add_option("--vectors", o->vectors, "number of test vectors for --lang c (default 100000)");
   c.command->add_option("--seed", o->seed, "seed of the test vectors");
+  c.command->add_flag("--dynamics", o->dynamics, "--lang c: also NAME_dynamics.h/.c, the modes' linear error dynamics (for examples)");
   c.run = [o] { return run_export(*o); };
   return c;
 }

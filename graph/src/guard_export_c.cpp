@@ -190,6 +190,69 @@ sy_plan_report sy_plan_step(sy_plan_executor* ex, double t, const double* x) {
 
 }  // namespace
 
+CGuardCode dynamics_c_code(const std::vector<reach::SetpointMode>& modes, std::string_view name) {
+  if (modes.empty()) throw std::invalid_argument("dynamics_c_code: expected at least one mode");
+  const Eigen::Index n = modes.front().state_dim();
+  CGuardCode code;
+  const std::string stem = std::string(name) + "_dynamics";
+  code.header = fmt::format(
+      "/* Written by switchyard export --lang c --dynamics; docs/supervisor.md. Do not edit. */\n"
+      "#ifndef SY_DYNAMICS_H\n#define SY_DYNAMICS_H\n\n#include <stdint.h>\n\n"
+      "/* The closed-loop error dynamics of mode `mode` with reference r (disturbance zero): on the\n"
+      " * tracked coordinates dx = A (x - x*(r)), x*(r) = offset + map r; on the free ones dx = 0. */\n"
+      "void sy_error_rate(uint32_t mode, const double* r, const double* x, double* dx);\n\n#endif\n");
+  std::string& c = code.source;
+  c = fmt::format("/* Written by switchyard export --lang c --dynamics. Do not edit. */\n#include \"{}.h\"\n\n", stem);
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const reach::SetpointMode& m = modes[i];
+    if (m.state_dim() != n) throw std::invalid_argument("dynamics_c_code: the modes differ in state dimension");
+    const auto k = static_cast<Eigen::Index>(m.tracked.size());
+    c += fmt::format("static const uint32_t sy_tracked_{}[] = {{", i);
+    for (Eigen::Index a = 0; a < k; ++a) c += fmt::format("{}u, ", m.tracked[static_cast<std::size_t>(a)]);
+    c += k == 0 ? "0u};\n" : "};\n";
+    c += fmt::format("static const double sy_A_{}[] = {{", i);
+    for (Eigen::Index a = 0; a < k; ++a)
+      for (Eigen::Index b = 0; b < k; ++b) c += c_double(m.dynamics.A(a, b)) + ", ";
+    c += k == 0 ? "0.0};\n" : "};\n";
+    c += fmt::format("static const double sy_offset_{}[] = {{", i);
+    for (Eigen::Index a = 0; a < n; ++a) c += c_double(m.equilibrium_offset(a)) + ", ";
+    c += "};\n";
+    c += fmt::format("static const double sy_map_{}[] = {{", i);
+    for (Eigen::Index a = 0; a < n; ++a)
+      for (Eigen::Index b = 0; b < m.reference_dim(); ++b) c += c_double(m.equilibrium_map(a, b)) + ", ";
+    c += m.reference_dim() == 0 ? "0.0};\n" : "};\n";
+  }
+  c += "typedef struct { uint32_t k, m; const uint32_t* tracked; const double *A, *offset, *map; } sy_linear_mode;\n";
+  c += "static const sy_linear_mode sy_linear_modes[] = {\n";
+  for (std::size_t i = 0; i < modes.size(); ++i)
+    c += fmt::format("  {{{0}u, {1}u, sy_tracked_{2}, sy_A_{2}, sy_offset_{2}, sy_map_{2}}},\n", modes[i].tracked.size(),
+                     modes[i].reference_dim(), i);
+  c += "};\n\n";
+  c += fmt::format("#define SY_N {}u\n#define SY_MODES {}u\n", n, modes.size());
+  c += R"C(
+void sy_error_rate(uint32_t mode, const double* r, const double* x, double* dx) {
+  const sy_linear_mode* md;
+  double e[SY_N];
+  uint32_t a, b;
+  for (a = 0; a < SY_N; ++a) dx[a] = 0.0;
+  if (mode >= SY_MODES) return;
+  md = &sy_linear_modes[mode];
+  for (a = 0; a < md->k; ++a) {
+    const uint32_t i = md->tracked[a];
+    double star = md->offset[i];
+    for (b = 0; b < md->m; ++b) star += md->map[i * md->m + b] * r[b];
+    e[a] = x[i] - star;
+  }
+  for (a = 0; a < md->k; ++a) {
+    double s = 0.0;
+    for (b = 0; b < md->k; ++b) s += md->A[a * md->k + b] * e[b];
+    dx[md->tracked[a]] = s;
+  }
+}
+)C";
+  return code;
+}
+
 CGuardCode guard_c_code(const sv::GuardTable& t, std::string_view name) {
   sv::validate(t);
   if (name.empty()) throw std::invalid_argument("guard_c_code: expected a file stem made of [A-Za-z0-9_]");

@@ -8,6 +8,9 @@
 #include <string>
 #include <string_view>
 
+#include <vector>
+
+#include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/supervisor/guard_table.hpp>
 
 namespace switchyard::graph {
@@ -16,6 +19,12 @@ struct CGuardCode {
   std::string header;  ///< NAME.h: the API and the table's sizes as macros
   std::string source;  ///< NAME.c: the tables and the queries
 };
+
+/// The modes' closed-loop error dynamics as C99 (for examples and plant-in-the-loop tests of
+/// the exported guards, not part of the supervisor): NAME_dynamics.h/.c with
+/// `void sy_error_rate(uint32_t mode, const double* r, const double* x, double* dx)`: on the
+/// tracked coordinates dx = A (x − x*(r)) (disturbance zero), on the free ones dx = 0.
+CGuardCode dynamics_c_code(const std::vector<reach::SetpointMode>& modes, std::string_view name = "sy_guards");
 
 /// `name` is the file stem the source includes ("NAME.h"), made of [A-Za-z0-9_]. Validates the
 /// table first (std::invalid_argument).
