@@ -14,3 +14,5 @@ foreach(mod reach graph)
     target_link_libraries(switchyard_bench PRIVATE switchyard::${mod})
   endif()
 endforeach()
+# bench_supervisor.cpp reads the helicopter library from the source tree.
+target_compile_definitions(switchyard_bench PRIVATE SWITCHYARD_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
