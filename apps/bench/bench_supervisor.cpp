@@ -1,8 +1,8 @@
 // The on-line supervisor's time per control step (docs/supervisor.md, "Cost per step"):
 //  - supervisor_plan_step/helicopter: PlanExecutor::step on the helicopter takeoff plan (the
 //    active mode's constraints X_i and the next step's guard S_{i+1}(r_{i+1})), states cycling
-//    through 4096 samples around and on the guards' boundaries; the executor is reset to
-//    step 0 for each state, so each call does the full work of a step that does not switch;
+//    through 4096 samples around and on the guards' boundaries; a fresh executor (at step 0)
+//    for each state, so each call does the full work of a step of step 0;
 //  - supervisor_check_transition/synth500: check_transition on a random transition of the
 //    500-mode synthetic library's graph (`switchyard synth --modes 500 --seed 1`);
 //  - supervisor_permitted_transitions/synth500: every transition out of a random mode.
@@ -76,12 +76,11 @@ const Fixture& synth500() {
 
 void supervisor_plan_step_helicopter(benchmark::State& state) {
   const Fixture& f = helicopter_plan();
-  sv::PlanExecutor ex(*f.sup, sv::SwitchRule::FirstEntry);
   std::size_t k = 0, switched = 0;
   const std::size_t n = f.sup->state_dim();
   for (auto _ : state) {
     const Eigen::VectorXd& x = f.states[k++ & 4095];
-    ex.reset(0.0, {x.data(), n});  // back to step 0 (two stores; its membership test is not timed separately)
+    sv::PlanExecutor ex(*f.sup, sv::SwitchRule::FirstEntry);  // at step 0: three stores, no allocation
     const sv::PlanStepReport rep = ex.step(1.0, {x.data(), n});
     switched += rep.switched;
     benchmark::DoNotOptimize(rep);
