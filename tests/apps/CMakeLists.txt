@@ -60,3 +60,10 @@ endif()
 # The synthetic library's edge density needs a full graph build of its 4 modes (well under a
 # second since reach's quick rejections; it took minutes before and ran with the long suite).
 set_tests_properties(cli_synth cli_synth_graph PROPERTIES LABELS "cli")
+
+# --- export (docs/supervisor.md) ------------------------------------------------------------
+cli_test(export_needs_plan_or_graph "-DARGS=${SY}\;export\;${EX}\;--lang\;c\;-o\;${OUT}/export-none" -DCODE=2
+  "-DSTDERR=give exactly one of --plan PLAN.json and --graph")
+cli_test(export_bad_plan "-DARGS=${SY}\;export\;${EX}\;--plan\;${EX}\;-o\;${OUT}/export-bad" -DCODE=2 "-DSTDERR=not JSON")
+cli_test(export_graph_guards "-DARGS=${SY}\;export\;${EX}\;--graph\;--lang\;guards\;-o\;${OUT}/export-guards" -DCODE=0
+  "-DSTDOUT=3 modes, 5 transitions")
