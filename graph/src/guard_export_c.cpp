@@ -121,8 +121,13 @@ int sy_reference_allowed(uint32_t mode, const double* r) {
 int sy_check_transition(uint32_t transition, const double* r_from, const double* r_to, const double* x) {
   const sy_transition* tr;
   const sy_mode* target;
+  uint32_t j;
   if (transition >= sy_n_transitions || !sy_finite_state(x)) return SY_INVALID_INPUT;
   tr = &sy_transitions[transition];
+  for (j = 0; j < sy_modes[tr->from].ref_dim; ++j)
+    if (!isfinite(r_from[j])) return SY_INVALID_INPUT;
+  for (j = 0; j < sy_modes[tr->to].ref_dim; ++j)
+    if (!isfinite(r_to[j])) return SY_INVALID_INPUT;
   if (!sy_box_contains(tr->from_refs, r_from)) return SY_SOURCE_REFERENCE_OUTSIDE;
   if (!sy_box_contains(tr->to_refs, r_to)) return SY_TARGET_REFERENCE_OUTSIDE;
   target = &sy_modes[tr->to];

@@ -101,6 +101,10 @@ Refusal Supervisor::check_transition(std::uint32_t transition, std::span<const d
                                      std::span<const double> r_to, std::span<const double> x) const {
   if (transition >= table_.transitions.size() || !finite_state(x)) return Refusal::InvalidInput;
   const GuardTransition& tr = table_.transitions[transition];
+  for (double v : r_from)
+    if (!std::isfinite(v)) return Refusal::InvalidInput;
+  for (double v : r_to)
+    if (!std::isfinite(v)) return Refusal::InvalidInput;
   if (!box_contains(tr.from_refs, r_from)) return Refusal::SourceReferenceOutside;
   if (!box_contains(tr.to_refs, r_to)) return Refusal::TargetReferenceOutside;
   const GuardMode& target = table_.modes[tr.to];

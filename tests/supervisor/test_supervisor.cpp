@@ -85,6 +85,8 @@ TEST_CASE("supervisor: transitions report why they are refused, never permit wit
   CHECK(s.check_transition(1, v({0.5}), v({0.0}), v({0.0, 0.0})) == Refusal::GuardMissing);
   CHECK(s.check_transition(2, v({0.5}), v({0.5}), v({0.5, 0.0})) == Refusal::InvalidInput);
   CHECK(s.check_transition(0, v({0.5}), v({0.5}), v({INFINITY, 0.0})) == Refusal::InvalidInput);
+  CHECK(s.check_transition(0, v({NAN}), v({0.5}), v({0.5, 0.0})) == Refusal::InvalidInput);
+  CHECK(s.check_transition(0, v({0.5}), v({INFINITY}), v({0.5, 0.0})) == Refusal::InvalidInput);
   std::uint32_t out[4] = {99, 99, 99, 99};
   // Default target reference of transition 0 is 0.5: x0 = 0.4 is inside S_a(0.5); b has no guard.
   CHECK(s.permitted_transitions(0, v({0.5}), v({0.4, 0.0}), out) == 1);
