@@ -53,6 +53,10 @@ if(SWITCHYARD_BUILD_APPS AND TARGET switchyard AND SWITCHYARD_SYSTEM_CC)
     -DLIB=${PROJECT_SOURCE_DIR}/examples/three-modes.toml -DGRAPH=ON
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/three-modes -DSRC=${sc} -P ${sc}/export_c.cmake)
   set_tests_properties(supervisor_c_helicopter_plan supervisor_c_three_modes_graph PROPERTIES LABELS "unit;cli")
+  add_test(NAME supervisor_c_synth500_graph COMMAND ${CMAKE_COMMAND} -DSY=$<TARGET_FILE:switchyard> -DCC=${SWITCHYARD_SYSTEM_CC}
+    -DSYNTH=500 -DLIB=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/synth500.toml -DGRAPH=ON
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/supervisor_c/synth500 -DSRC=${sc} -P ${sc}/export_c.cmake)
+  set_tests_properties(supervisor_c_synth500_graph PROPERTIES LABELS "long;cli")
 endif()
 if(SWITCHYARD_BUILD_APPS AND TARGET switchyard AND SWITCHYARD_SYSTEM_CC)
   add_test(NAME supervisor_c_takeoff_example COMMAND ${CMAKE_COMMAND} -DSY=$<TARGET_FILE:switchyard> -DCC=${SWITCHYARD_SYSTEM_CC}

@@ -1,7 +1,8 @@
 # switchyard export --lang c, then the system C compiler builds the exported guards with the
 # comparer (compare.c) and runs it on the export's 10^5 test vectors: the C code must answer
 # every query as the C++ supervisor did. Arguments: SY, CC, LIB, OUT, SRC and either PLAN_FROM
-# and PLAN_TO (a plan is made first with `switchyard plan --json`) or GRAPH=ON.
+# and PLAN_TO (a plan is made first with `switchyard plan --json`) or GRAPH=ON (with SYNTH=N:
+# the library is a synthetic one of N modes, written to LIB first).
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -12,6 +13,10 @@ endfunction()
 
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
+if(SYNTH)
+  # LIB is written here: `switchyard synth --modes SYNTH --seed 1`.
+  run(${SY} synth --modes ${SYNTH} --seed 1 --no-density -o ${LIB})
+endif()
 if(GRAPH)
   run(${SY} export ${LIB} --graph --lang c -o ${OUT})
 else()
