@@ -61,6 +61,13 @@ endif()
 # second since reach's quick rejections; it took minutes before and ran with the long suite).
 set_tests_properties(cli_synth cli_synth_graph PROPERTIES LABELS "cli")
 
+# --- export (docs/supervisor.md) ------------------------------------------------------------
+cli_test(export_needs_plan_or_graph "-DARGS=${SY}\;export\;${EX}\;--lang\;c\;-o\;${OUT}/export-none" -DCODE=2
+  "-DSTDERR=give exactly one of --plan PLAN.json and --graph")
+cli_test(export_bad_plan "-DARGS=${SY}\;export\;${EX}\;--plan\;${EX}\;-o\;${OUT}/export-bad" -DCODE=2 "-DSTDERR=not JSON")
+cli_test(export_graph_guards "-DARGS=${SY}\;export\;${EX}\;--graph\;--lang\;guards\;-o\;${OUT}/export-guards" -DCODE=0
+  "-DSTDOUT=3 modes, 5 transitions")
+
 # --- a hostile user: generated bad flags and paths, signals mid-write, write errors ------------
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
