@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "consistency_detail.hpp"
+#include "fast_paths.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
 
@@ -233,11 +234,12 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
   for (Eigen::Index q = 0; q < t.n_in; ++q) in_target[static_cast<std::size_t>(q)] = bt.target_part(t.in, q);
   const BlockTest blocks(t, b);
   constexpr std::size_t kB = detail::DirectionRows::kBlock;
+  const bool skip_blocks = detail::fast_paths().block_skipping;
   for (std::size_t s = start; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
-    if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable()) {
+    if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable() && skip_blocks) {
       const std::size_t k = s / kB;
       bool fails = blocks.fails(k, first_in);
       for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
@@ -484,7 +486,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
   // value over both exceeds b: per coordinate, c x + d |x − o| ≥ min(min α x, max α x) +
   // min d |x − o| there, a piecewise linear function smallest at an end of the side or at a
   // breakpoint (0, o) inside it. Such blocks are passed (no point test could enter there).
-  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite();
+  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite() && detail::fast_paths().block_skipping;
   auto block_fails = [&](std::size_t k, Eigen::Index q) {
     const double* B = t.in.dirs[static_cast<std::size_t>(q)]->block(k);
     const Eigen::Index mi = t.mi;
@@ -688,7 +690,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing). (Searching
   // the grid by boxes of points, proving or dropping whole boxes, was tried: on the synthetic
   // library the box scans cost twice the point tests they saved.)
-  const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
+  const detail::FastPaths fast = detail::fast_paths();
+  const bool may_enter =
+      !fast.box_prefilter || box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
   if (may_enter) {
     Eigen::VectorXd p(dims);
     std::size_t ri_count = 1;
@@ -710,6 +714,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     std::vector<double> eq_out_part;
     bool eq_inside = false;
     Eigen::Index eq_first = 0;
+    std::size_t x_fail = 0;
     for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
       bool started = false;
       for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
@@ -721,7 +726,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         }
         // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
         // (the table's precomputed rows of the equilibrium witness, evaluated upward).
-        if (T.eq_fast) {
+        if (T.eq_fast && fast.equilibrium_filter) {
           if (rj_idx == 0) {  // the rows' r_i terms, once per r_i
             eq_out_part.resize(static_cast<std::size_t>(T.eq_out.rows()));
             for (Eigen::Index q = 0; q < T.eq_out.rows(); ++q)
@@ -748,9 +753,13 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const std::size_t xf = known ? *known : detail::first_x_failure(T, p.data(), T.x->whole);
           if (!known) T.x->failures.insert(p.data(), mi, xf);
           scanner.reset(p.data(), xf);
+          x_fail = xf;
           started = true;
         }
-        if (scanner.entered(p.data() + mi, horizon)) found.emplace_back(idx, p);
+        const bool entered = fast.entry_scanner
+                                 ? scanner.entered(p.data() + mi, horizon)
+                                 : detail::scan_point(T, p.data(), p.data() + mi, horizon, {&x_fail, false}).entered;
+        if (entered) found.emplace_back(idx, p);
       }
     }
     std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

@@ -12,6 +12,7 @@
 
 #include <switchyard/sets.hpp>
 
+#include "fast_paths.hpp"
 #include "internal.hpp"
 #include "set_stream.hpp"
 
@@ -833,11 +834,12 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     return block_low_[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] > fail_above_[static_cast<std::size_t>(q)];
   };
   constexpr std::size_t kB = DirectionRows::kBlock;
+  const bool skip_blocks = fast_paths().block_skipping;
   for (std::size_t s = 0; s < K; ++s) {  // scan_point's loop with a known x_fail
     if (t_.times[s] > horizon) return false;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1 || need > x_fail_) return false;
-    if (s % kB == 0 && n > 0) {
+    if (s % kB == 0 && n > 0 && skip_blocks) {
       const std::size_t k = s / kB;
       if (k >= blocks_) fill_blocks_to(k);
       bool fails = block_fails(k, first_in_);
@@ -1076,6 +1078,11 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
   (void)inserted;
   return it->second;
+}
+
+FastPaths& fast_paths() {
+  thread_local FastPaths p;
+  return p;
 }
 
 }  // namespace switchyard::reach::detail
