@@ -156,14 +156,6 @@ std::optional<Eigen::VectorXd> as_ref(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-const char* kind_name(sg::RejectionKind k) {
-  switch (k) {
-    case sg::RejectionKind::NotConsistent: return "not consistent";
-    case sg::RejectionKind::NotProduct: return "not a product";
-    default: return "unknown";
-  }
-}
-
 void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGraph& b, bool verbose) {
   const sg::ConsistentGraph& g = b.graph;
   std::size_t nc = 0, np = 0, nu = 0, cover = 0;
@@ -176,7 +168,8 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
   out("library {}: {} modes over [{}]\n", lib.name.empty() ? "(unnamed)" : lib.name, g.modes.size(), fmt::join(lib.states, ", "));
   out("transitions: {} of {} ordered pairs (edge density {:.4f}){}\n", g.transitions.size(), g.modes.size() * g.modes.size(),
       g.edge_density(), cover ? fmt::format(", {} of them product-cover pieces (beyond the paper)", cover) : std::string());
-  out("rejected: {} not consistent, {} not a product, {} unknown\n", nc, np, nu);
+  out("rejected: {} {}, {} {}, {} {}\n", nc, sg::to_string(sg::RejectionKind::NotConsistent), np,
+      sg::to_string(sg::RejectionKind::NotProduct), nu, sg::to_string(sg::RejectionKind::Unknown));
   out("submodes: {}, submode links: {}\n", g.submode_count(), g.link_count());
   out("time: tubes {:.3f} s, pairs {:.3f} s, Algorithm 1 graph {:.3f} s\n", b.timings.tubes, b.timings.pairs, b.timings.graph);
   if (!verbose) return;
@@ -186,7 +179,7 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
         sg::format_box(x.from_refs), sg::format_box(x.to_refs), x.entry_lower, x.entry_upper,
         x.origin == sg::Origin::ProductCover ? " [product cover]" : "");
   }
-  for (const auto& r : g.rejected) out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], kind_name(r.kind), r.reason);
+  for (const auto& r : g.rejected) out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], sg::to_string(r.kind), r.reason);
 }
 
 std::vector<Box> reference_boxes(const sg::ModeLibrary& lib) {
@@ -455,7 +448,7 @@ int run(int argc, char** argv) {
     csv += "verdict,entry_lower,entry_upper\n";
     for (std::size_t c = 0; c < count; ++c) {
       const auto& r = results[c];
-      const char* v = r.verdict == sr::Consistency::Consistent ? "consistent" : r.verdict == sr::Consistency::NotConsistent ? "not-consistent" : "unknown";
+      const char* v = sr::to_string(r.verdict);
       nc += r.verdict == sr::Consistency::Consistent;
       nn += r.verdict == sr::Consistency::NotConsistent;
       nu += r.verdict == sr::Consistency::Unknown;
@@ -463,9 +456,10 @@ int run(int argc, char** argv) {
       for (Eigen::Index k = 0; k < dj; ++k) csv += fmt::format("{},", rj[c](k));
       csv += fmt::format("{},{},{}\n", v, r.entry_lower, r.entry_upper);
     }
-    out("sweep ({}, {}): {} reference pairs: {} consistent, {} not consistent, {} unknown\n", mi.name, mj.name, count, nc, nn, nu);
-    const char* shape = pa.shape == sr::ProductShape::Product ? "product" : pa.shape == sr::ProductShape::NotProduct ? "not a product"
-                        : pa.shape == sr::ProductShape::Empty ? "empty" : "unknown";
+    out("sweep ({}, {}): {} reference pairs: {} {}, {} {}, {} {}\n", mi.name, mj.name, count, nc,
+        sr::to_string(sr::Consistency::Consistent), nn, sr::to_string(sr::Consistency::NotConsistent), nu,
+        sr::to_string(sr::Consistency::Unknown));
+    const char* shape = sr::to_string(pa.shape);
     out("analyse_pair: R^ij is {}{}: {}\n", shape,
         pa.from_refs && pa.to_refs ? fmt::format(" ({} x {})", sg::format_box(*pa.from_refs), sg::format_box(*pa.to_refs)) : std::string(),
         pa.reason);

@@ -45,6 +45,17 @@ Box intersection(const Box& a, const Box& b) {
              open(a) || open(b) ? Boundary::Open : Boundary::Closed);
 }
 
+const char* to_string(Origin o) { return o == Origin::Paper ? "paper" : "product-cover"; }
+
+const char* to_string(RejectionKind k) {
+  switch (k) {
+    case RejectionKind::NotConsistent: return reach::to_string(reach::Consistency::NotConsistent);
+    case RejectionKind::NotProduct: return reach::to_string(reach::ProductShape::NotProduct);
+    case RejectionKind::Unknown: break;
+  }
+  return reach::to_string(reach::Consistency::Unknown);
+}
+
 double ConsistentGraph::edge_density() const {
   const double n = static_cast<double>(modes.size());
   return n == 0 ? 0.0 : static_cast<double>(transitions.size()) / (n * n);

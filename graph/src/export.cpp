@@ -31,15 +31,6 @@ json box(const Box& b) {
   return {{"lower", vec(b.lower())}, {"upper", vec(b.upper())}, {"boundary", b.boundary() == Boundary::Open ? "open" : "closed"}};
 }
 
-// The kind of a rejection as JSON text (a quoted string).
-const char* kind_json(RejectionKind k) {
-  switch (k) {
-    case RejectionKind::NotConsistent: return "\"not-consistent\"";
-    case RejectionKind::NotProduct: return "\"not-product\"";
-    default: return "\"unknown\"";
-  }
-}
-
 std::string dot_id(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -258,7 +249,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     append_box(e.key("to_refs"), x.to_refs, 6);
     const double entry_time[] = {x.entry_lower, x.entry_upper};
     append_numbers(e.key("entry_time"), entry_time, 6);
-    e.add("origin", x.origin == Origin::Paper ? "\"paper\"" : "\"product-cover\"");
+    append_quoted(e.key("origin"), to_string(x.origin));
     e.add("exit_submode", submode_q[2 * t]);
     e.add("entry_submode", submode_q[2 * t + 1]);
     append_quoted(e.key("how"), x.how);
@@ -269,7 +260,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     Element e(out);
     e.add("from", mode_q[r.from]);
     e.add("to", mode_q[r.to]);
-    e.add("kind", kind_json(r.kind));
+    append_quoted(e.key("kind"), to_string(r.kind));
     append_quoted(e.key("reason"), r.reason);
     if (r.witness) append_numbers(e.key("witness"), values(*r.witness), 6);
     e.end();

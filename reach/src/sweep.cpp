@@ -22,14 +22,6 @@
 
 namespace switchyard::reach {
 
-const char* to_string(Consistency c) {
-  switch (c) {
-    case Consistency::Consistent: return "consistent";
-    case Consistency::NotConsistent: return "not_consistent";
-    default: return "unknown";
-  }
-}
-
 void SweepResult::point(std::size_t index, Eigen::VectorXd& r_from, Eigen::VectorXd& r_to) const {
   const auto dims = axes.size();
   std::vector<std::size_t> q(dims);

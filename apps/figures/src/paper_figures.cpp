@@ -104,8 +104,8 @@ std::string readme_text(const PaperData& d) {
   auto verdict = [](const reach::ConsistencyResult& c) {
     switch (c.verdict) {
       case reach::Consistency::Consistent: return fmt::format("consistent, entry in [{:.2f}, {:.2f}] s", c.entry_lower, c.entry_upper);
-      case reach::Consistency::NotConsistent: return std::string("not consistent: ") + c.reason;
-      case reach::Consistency::Unknown: return std::string("unknown: ") + c.reason;
+      case reach::Consistency::NotConsistent:
+      case reach::Consistency::Unknown: return fmt::format("{}: {}", reach::to_string(c.verdict), c.reason);
     }
     return std::string("?");
   };

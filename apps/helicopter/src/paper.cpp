@@ -20,14 +20,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string kind_name(graph::RejectionKind k) {
-  switch (k) {
-    case graph::RejectionKind::NotConsistent: return "not consistent";
-    case graph::RejectionKind::NotProduct: return "not a product";
-    case graph::RejectionKind::Unknown: return "unknown";
-  }
-  return "?";
-}
+std::string kind_name(graph::RejectionKind k) { return graph::to_string(k); }
 
 // The paper's reasons for the pairs it does not list (our reading, PAPER-NOTES.md).
 std::string paper_reason(int i, int j) {

@@ -21,6 +21,9 @@ enum class Origin {
   ProductCover,  ///< beyond the paper: a product box inside a non-product R^ij (option product_cover)
 };
 
+/// The one spelling of an origin (docs/graph.md, "Verdict spellings"): "paper", "product-cover".
+const char* to_string(Origin o);
+
 /// A transition q_i^ij -> q_j^ij of ->_c. Every (r_i, r_j) in from_refs x to_refs is consistent.
 struct Transition {
   std::uint32_t from = 0;  ///< mode index i
@@ -39,6 +42,10 @@ enum class RejectionKind {
   NotProduct,     ///< R^ij is non-empty but proven not to be a product set
   Unknown,        ///< the analysis could not decide consistency or the product shape
 };
+
+/// The one spelling of a rejection kind, the same in JSON, DOT, messages and docs
+/// (docs/graph.md, "Verdict spellings"): "not-consistent", "not-product", "unknown".
+const char* to_string(RejectionKind k);
 
 struct Rejection {
   std::uint32_t from = 0;

@@ -22,6 +22,10 @@ enum class Consistency {
   Unknown,        ///< the over-approximation could not decide
 };
 
+/// The one spelling of a verdict, the same in JSON, CSV, DOT, messages and docs (docs/graph.md):
+/// "consistent", "not-consistent", "unknown".
+const char* to_string(Consistency c);
+
 /// The consistency verdict for one reference pair (r_i, r_j).
 struct ConsistencyResult {
   Consistency verdict = Consistency::Unknown;
@@ -56,6 +60,9 @@ enum class ProductShape {
   Unknown,     ///< neither could be shown
   Empty,       ///< no consistent pair was found (see verdict for proven vs. unknown)
 };
+
+/// The one spelling of a shape (docs/graph.md): "product", "not-product", "unknown", "empty".
+const char* to_string(ProductShape s);
 
 /// R^ij over R_i × R_j for one ordered pair of modes.
 struct PairAnalysis {

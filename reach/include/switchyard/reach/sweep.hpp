@@ -61,6 +61,4 @@ void write_csv(std::ostream& out, const SweepResult& result);
 /// JSON: {"from":..., "to":..., "axes":[[...]], "counts":{...}, "seconds":..., "points":[[r..., verdict, lo, hi], ...]}.
 void write_json(std::ostream& out, const SweepResult& result);
 
-const char* to_string(Consistency c);
-
 }  // namespace switchyard::reach
