@@ -15,6 +15,7 @@
 #include "fast_paths.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
+#include "row_order.hpp"
 
 namespace switchyard::reach {
 namespace {
@@ -241,13 +242,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     if (need > K - 1) break;
     if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable() && skip_blocks) {
       const std::size_t k = s / kB;
-      bool fails = blocks.fails(k, first_in);
-      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
-        if (q != first_in && blocks.fails(k, q)) {
-          fails = true;
-          first_in = q;
-        }
-      if (fails) {
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return blocks.fails(k, q); })) {
         // No entry in this block; X_i is shown up to the next sample examined, as before.
         s = std::min(K, (k + 1) * kB) - 1;
         continue;
@@ -255,15 +250,8 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     }
     if (!x.shown_to(t, bt, need)) break;
     if (!t.time_ok[s]) continue;
-    // The entry row that failed last first (as in scan_point; the order does not matter).
     auto in_holds = [&](Eigen::Index q) { return bt.holds(t.in, s, q, in_target[static_cast<std::size_t>(q)]); };
-    bool all = t.n_in == 0 || in_holds(first_in);
-    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !in_holds(q)) {
-        all = false;
-        first_in = q;
-      }
-    if (all) {
+    if (detail::all_rows_hold(t.n_in, first_in, in_holds)) {
       bs.entered = true;
       bs.entry_sample = s;
       break;
@@ -510,13 +498,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) return false;
     if (s % kB == 0 && t.n_in > 0 && finite_box) {
-      bool fails = block_fails(s / kB, first_in);
-      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
-        if (q != first_in && block_fails(s / kB, q)) {
-          fails = true;
-          first_in = q;
-        }
-      if (fails) {
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return block_fails(s / kB, q); })) {
         s = std::min(K, (s / kB + 1) * kB) - 1;  // (the X_i rows of its segments: at the next sample)
         continue;
       }
@@ -736,15 +718,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
             for (Eigen::Index q = 0; q < T.eq_in.rows() && eq_inside; ++q)
               eq_inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
           }
-          // Any row of eq_out shows it; the one that did last is tried first.
-          bool hopeless = eq_inside && T.eq_out.rows() > 0 &&
-                          detail::row_holds_from(T.eq_out, eq_first, eq_out_part[static_cast<std::size_t>(eq_first)], p.data() + mi);
-          for (Eigen::Index q = 0; q < T.eq_out.rows() && eq_inside && !hopeless; ++q)
-            if (q != eq_first &&
-                detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi)) {
-              hopeless = true;
-              eq_first = q;
-            }
+          // Any row of eq_out shows it.
+          const bool hopeless = eq_inside && detail::some_row(T.eq_out.rows(), eq_first, [&](Eigen::Index q) {
+            return detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi);
+          });
           if (hopeless) continue;
         }
         if (!started) {

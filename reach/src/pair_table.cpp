@@ -14,6 +14,7 @@
 
 #include "fast_paths.hpp"
 #include "internal.hpp"
+#include "row_order.hpp"
 #include "set_stream.hpp"
 
 namespace switchyard::reach::detail {
@@ -842,26 +843,14 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     if (s % kB == 0 && n > 0 && skip_blocks) {
       const std::size_t k = s / kB;
       if (k >= blocks_) fill_blocks_to(k);
-      bool fails = block_fails(k, first_in_);
-      for (Eigen::Index q = 0; q < n && !fails; ++q)
-        if (q != first_in_ && block_fails(k, q)) {
-          fails = true;
-          first_in_ = q;
-        }
-      if (fails) {
+      if (some_row(n, first_in_, [&](Eigen::Index q) { return block_fails(k, q); })) {
         s = std::min(K, (k + 1) * kB) - 1;  // no entry in this block (the checks above recur at the next sample)
         continue;
       }
     }
     if (!t_.time_ok[s]) continue;
     if (s >= filled_) fill_to(s);
-    bool all = n == 0 || holds(s, first_in_);
-    for (Eigen::Index q = 0; q < n && all; ++q)
-      if (q != first_in_ && !holds(s, q)) {
-        all = false;
-        first_in_ = q;
-      }
-    if (all) {
+    if (all_rows_hold(n, first_in_, [&](Eigen::Index q) { return holds(s, q); })) {
       hint_ = s;
       return true;
     }
@@ -884,9 +873,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   PointScan ps;
   const std::size_t K = t.samples;
   const PointTerms pt(t, ri, rj);
-  // The entry row that failed last is tried first: failures persist from one sample to the next,
-  // and the verdict (all rows hold) does not depend on the order.
-  Eigen::Index first_in = 0;
+  Eigen::Index first_in = 0;  // the entry row tried first (row_order.hpp)
   std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
   const RowParts in_target(pt, t.in);
   for (std::size_t s = 0; s < K; ++s) {
@@ -921,13 +908,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       }
     }
     if (!t.time_ok[s]) continue;
-    bool all = t.n_in == 0 || pt.holds(t.in, s, first_in, in_target[first_in]);
-    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !pt.holds(t.in, s, q, in_target[q])) {
-        all = false;
-        first_in = q;
-      }
-    if (all) {
+    if (all_rows_hold(t.n_in, first_in, [&](Eigen::Index q) { return pt.holds(t.in, s, q, in_target[q]); })) {
       ps.entered = true;
       ps.entry_sample = s;
       break;
