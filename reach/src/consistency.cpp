@@ -9,6 +9,7 @@
 #include "consistency_detail.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
+#include "row_order.hpp"
 
 namespace switchyard::reach {
 namespace detail {
@@ -165,33 +166,53 @@ std::optional<std::string> equilibrium_witness(const SetpointMode& from, const S
 
 ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
                          const PairTable& table, const Eigen::VectorXd& ri, const Eigen::VectorXd& rj,
-                         double horizon, bool want_witness) {
+                         double horizon, const PointAsk& ask) {
   ConsistencyResult res;
   if (table.structural_fail) {
     res.verdict = Consistency::NotConsistent;
-    res.reason = table.structural_reason;
+    if (ask.reasons) res.reason = table.structural_reason;
     return res;
   }
   if (table.unsupported) {
     res.verdict = Consistency::Unknown;
-    res.reason = table.unsupported_reason;
+    if (ask.reasons) res.reason = table.unsupported_reason;
     return res;
   }
-  if (initial_inside(from, to, ri, ri, rj, rj)) {
+  if (ask.inside ? *ask.inside : initial_inside(from, to, ri, ri, rj, rj)) {
     res.verdict = Consistency::Consistent;
-    res.reason = fmt::format("S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0}: every state has entered at t* = 0",
-                             from.name, to.name);
+    if (ask.reasons)
+      res.reason = fmt::format("S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0}: every state has entered at t* = 0",
+                               from.name, to.name);
     return res;
   }
   PointScan ps;
   {
     RoundUpward up;
+    if (ask.linear_equilibrium && ask.witnesses && table.eq_fast) {
+      // x*(r_i) ∈ S_i(r_i) (every row of eq_in) and outside the closure of S_j(r_j) (some row
+      // of eq_out): with w ≡ 0 admissible the equilibrium's trajectory never enters.
+      Eigen::Index first = 0;
+      const bool eq_inside = all_rows_hold(table.eq_in.rows(), first, [&](Eigen::Index q) {
+        return row_holds(table.eq_in, q, ri.data(), rj.data());
+      });
+      first = 0;
+      if (eq_inside && some_row(table.eq_out.rows(), first,
+                                [&](Eigen::Index q) { return row_holds(table.eq_out, q, ri.data(), rj.data()); })) {
+        res.verdict = Consistency::NotConsistent;
+        if (ask.reasons)
+          res.reason = fmt::format("the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, stays "
+                                   "there forever, outside the closure of S_{1}(r_{1})",
+                                   from.name, to.name);
+        return res;
+      }
+    }
     ps = scan_point(table, ri.data(), rj.data(), horizon);
   }
   if (ps.entered) {
     res.verdict = Consistency::Consistent;
     res.entry_upper = table.times[ps.entry_sample];
     res.entry_lower = std::min(table.times[ps.first_possible], res.entry_upper);
+    if (!ask.reasons) return res;
     res.reason = fmt::format(
         "the tube of S_{0}(r_{0}) lies inside an inner approximation of S_{1}(r_{1}) at t* = {2:.4g} s and inside "
         "X_{0} on [0, t*]; no state can enter before {3:.4g} s",
@@ -202,24 +223,31 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
     }
     return res;
   }
-  if (want_witness) {
+  if (ask.witnesses) {
     Eigen::VectorXd w;
     if (auto why = equilibrium_witness(from, to, tube, table, ri, rj, w)) {
       res.verdict = Consistency::NotConsistent;
-      res.reason = *why;
-      res.witness = w;
+      if (ask.reasons) {
+        res.reason = *why;
+        res.witness = w;
+      }
       return res;
     }
     // The tube only fails X_i from the segment where it first fails: scan from there on.
     const std::size_t from_sample = ps.x_failed ? ps.x_fail_segment : 0;
-    if (auto ew = exit_witness_box(from, to, tube, table, ri, ri, rj, rj, from_sample, kExitScanSamples)) {
-      res.verdict = Consistency::NotConsistent;
-      res.reason = ew->reason;
-      res.witness = ew->x0;
-      return res;
+    if (ask.exit_witness) {
+      if (auto ew = exit_witness_box(from, to, tube, table, ri, ri, rj, rj, from_sample, kExitScanSamples)) {
+        res.verdict = Consistency::NotConsistent;
+        if (ask.reasons) {
+          res.reason = ew->reason;
+          res.witness = ew->x0;
+        }
+        return res;
+      }
     }
   }
   res.verdict = Consistency::Unknown;
+  if (!ask.reasons) return res;
   if (ps.x_failed)
     res.reason = fmt::format(
         "undecided: X_{} could not be shown on [{:.4g}, {:.4g}] s before the tube entered S_{}", from.name,
@@ -239,7 +267,7 @@ ConsistencyResult consistent_switch(const SetpointMode& from, const SetpointMode
   detail::check_reference(from, r_from, "consistent_switch");
   detail::check_reference(to, r_to, "consistent_switch");
   const auto table = detail::pair_table(from, to, tube);
-  return detail::decide(from, to, tube, *table, r_from, r_to, options.horizon, true);
+  return detail::decide(from, to, tube, *table, r_from, r_to, options.horizon);
 }
 
 }  // namespace switchyard::reach

@@ -42,7 +42,25 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
                                             const Eigen::VectorXd& ri_hi, const Eigen::VectorXd& rj_lo,
                                             const Eigen::VectorXd& rj_hi, std::size_t first_sample,
                                             std::size_t max_samples);
+/// What the per-point decision works out beyond the verdict and the entry bounds:
+/// consistent_switch and the NotProduct proof ask for everything, a sweep for less.
+struct PointAsk {
+  /// Before the scan: the table's linear rows of the equilibrium witness (PairTable::eq_fast,
+  /// upward): NotConsistent without a scan when they show it.
+  bool linear_equilibrium = false;
+  /// When the tube does not enter: look for a witness (the equilibrium witness, and when
+  /// exit_witness also the trajectory leaving X_i), else the verdict is Unknown.
+  bool witnesses = true;
+  bool exit_witness = true;
+  bool reasons = true;  ///< ConsistencyResult::reason (and witness) filled
+  /// initial_inside(from, to, ri, ri, rj, rj) when the caller knows it (a sweep whose sets do
+  /// not move with the references decides it once).
+  std::optional<bool> inside;
+};
+
+/// The one per-point decision of (3.3) at (ri, rj): structural and unsupported tables, S_i ⊆ S_j
+/// at t* = 0, the table scan up to `horizon`, then the witnesses asked for.
 ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
                          const PairTable& table, const Eigen::VectorXd& ri, const Eigen::VectorXd& rj,
-                         double horizon, bool want_witness);
+                         double horizon, const PointAsk& ask = {});
 }  // namespace switchyard::reach::detail

@@ -941,7 +941,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     for (std::size_t y : cand) {
       if (x == y) continue;
       const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
-      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, true);
+      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon);
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
         pa.witness = r.witness;

@@ -103,45 +103,21 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
       sets_fixed && !T.structural_fail && !T.unsupported &&
       detail::initial_inside(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
                              to.references.upper());
+  // The per-point decision of consistent_switch without reasons or the exit witness search
+  // (a search per point would cost as much as the sweep), the linear equilibrium rows first.
+  detail::PointAsk ask;
+  ask.linear_equilibrium = true;
+  ask.witnesses = opt.witnesses;
+  ask.exit_witness = false;
+  ask.reasons = false;
+  if (sets_fixed) ask.inside = inside_everywhere;
   const auto t0 = std::chrono::steady_clock::now();
   auto body = [&](const tbb::blocked_range<std::size_t>& range) {
     Eigen::VectorXd ri(mi), rj(mj);
     std::size_t c = 0, nn = 0;
     for (std::size_t idx = range.begin(); idx != range.end(); ++idx) {
       res.point(idx, ri, rj);
-      ConsistencyResult r;
-      if (T.structural_fail) {
-        r.verdict = Consistency::NotConsistent;
-      } else if (T.unsupported) {
-        r.verdict = Consistency::Unknown;
-      } else if (inside_everywhere || (!sets_fixed && detail::initial_inside(from, to, ri, ri, rj, rj))) {
-        r.verdict = Consistency::Consistent;  // entered at t* = 0
-      } else {
-        detail::PointScan ps;
-        bool fast_witness = false;
-        {
-          RoundUpward up;
-          if (opt.witnesses && T.eq_fast) {
-            bool inside = true;
-            for (Eigen::Index q = 0; q < T.eq_in.rows() && inside; ++q)
-              inside = detail::row_holds(T.eq_in, q, ri.data(), rj.data());
-            for (Eigen::Index q = 0; q < T.eq_out.rows() && inside && !fast_witness; ++q)
-              fast_witness = detail::row_holds(T.eq_out, q, ri.data(), rj.data());
-          }
-          if (!fast_witness) ps = detail::scan_point(T, ri.data(), rj.data(), opt.horizon);
-        }
-        if (fast_witness) {
-          r.verdict = Consistency::NotConsistent;
-        } else if (ps.entered) {
-          r.verdict = Consistency::Consistent;
-          r.entry_upper = T.times[ps.entry_sample];
-          r.entry_lower = std::min(T.times[ps.first_possible], r.entry_upper);
-        } else if (opt.witnesses) {
-          Eigen::VectorXd w;
-          r.verdict = detail::equilibrium_witness(from, to, tube, T, ri, rj, w) ? Consistency::NotConsistent
-                                                                               : Consistency::Unknown;
-        }
-      }
+      const ConsistencyResult r = detail::decide(from, to, tube, T, ri, rj, opt.horizon, ask);
       if (r.verdict == Consistency::Consistent) ++c;
       if (r.verdict == Consistency::NotConsistent) ++nn;
       if (opt.keep_points) {
