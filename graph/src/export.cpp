@@ -46,7 +46,7 @@ namespace {
 
 // graph_json writes the text that dump(2) of the whole document would give, but directly: at
 // N = 500 the file is ~360 MB (1.35 million links), and building, dumping and re-indenting one
-// nlohmann object per element took seconds. nlohmann still produces every string and number
+// nlohmann object per element takes seconds. nlohmann still produces every string and number
 // (escaping, its shortest round-trip doubles, its error on invalid UTF-8), so the bytes cannot
 // drift from its formatting; only the fixed layout of dump(2) is spelled out here.
 //

@@ -123,9 +123,9 @@ struct InputStep {
 };
 
 // The cumulative sums S_n = Σ_{l<n} Φ_l (midpoint and radius) and C_n ≥ Σ_{l<n} |Φ_l|,
-// n = 0..N, k x k each, in one growing block. As thousands of separate small matrices they
-// made glibc return the freed heap to the system after every tube and fault it in again for
-// the next (page faults were 80 % of a tube's time).
+// n = 0..N, k x k each, in one growing block: thousands of separate small matrices would make
+// glibc return the freed heap to the system after every tube and fault it in again for the
+// next (docs/reach.md, "What was tried").
 class CumulativeSums {
  public:
   explicit CumulativeSums(Eigen::Index k) : k_(k) {}

@@ -243,7 +243,8 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable() && skip_blocks) {
       const std::size_t k = s / kB;
       if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return blocks.fails(k, q); })) {
-        // No entry in this block; X_i is shown up to the next sample examined, as before.
+        // No entry in this block; the X_i rows of its segments are checked at the next sample
+        // examined (shown_to resumes where it stopped).
         s = std::min(K, (k + 1) * kB) - 1;
         continue;
       }
@@ -669,9 +670,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   for (Eigen::Index l = 0; l < dims; ++l) total *= static_cast<std::size_t>(N);
   std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked, in grid order
   // Grid points and the seed below all lie in the capped box: skip both when no point of it
-  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing). (Searching
-  // the grid by boxes of points, proving or dropping whole boxes, was tried: on the synthetic
-  // library the box scans cost twice the point tests they saved.)
+  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing).
   const detail::FastPaths fast = detail::fast_paths();
   const bool may_enter =
       !fast.box_prefilter || box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
@@ -844,8 +843,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // farthest position up to its rounding), and faces whose bisection converged (its bad end
   // fails for the larger boxes too). The second round visits only the others (an unbounded
   // proposal replaced by a finite one, a proposal accepted at a fraction farther from it, a
-  // bisection stopped by its iteration cap, NaN): on the synthetic library it had nothing to
-  // do, at the cost of a face_limit pass per face.
+  // bisection stopped by its iteration cap, NaN).
   auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
     std::vector<char> settled(static_cast<std::size_t>(2 * dims), 0);
     for (int round = 0; round < 2; ++round)

@@ -30,8 +30,8 @@ void mix_d(std::uint64_t& h, double d) {
   std::memcpy(&v, &d, sizeof(v));
   mix(h, v);
 }
-// (a Ref: vectors are read in place, not copied into a temporary matrix, which was most of the
-// cost of a fingerprint; one is taken per pair of a graph build)
+// (a Ref: vectors are read in place, not copied into a temporary matrix; fingerprints are taken
+// per pair of a graph build)
 void mix_m(std::uint64_t& h, const Eigen::Ref<const Eigen::MatrixXd>& M) {
   mix(h, static_cast<std::uint64_t>(M.rows()));
   mix(h, static_cast<std::uint64_t>(M.cols()));
@@ -334,7 +334,7 @@ struct DirectionSource {
 };
 
 // lower(b − |b|·margin): the bound a row is tested against (the margin covers the rounding of
-// the set descriptions, as before).
+// the set descriptions).
 double row_bound(double b) {
   RoundUpward up;
   return -((-b) + std::abs(b) * kUnitMargin());

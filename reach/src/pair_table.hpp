@@ -106,8 +106,7 @@ struct XRows {
   mutable std::size_t whole = 0;
 };
 
-/// A tube's sample times, shared by its tables (thousands of doubles: a copy per table was a
-/// measurable part of a graph build).
+/// A tube's sample times, shared by its tables (thousands of doubles: one copy for all of them).
 class SampleTimes {
  public:
   SampleTimes() = default;  // none (an outer_table's)
@@ -243,8 +242,8 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
 class EntryScanner {
  public:
   /// The per-sample terms live in storage kept by the thread between scanners (thousands of
-  /// samples times the rows: zeroing it per pair cost more than the scans), so a thread holds
-  /// one EntryScanner at a time (std::logic_error otherwise).
+  /// samples times the rows, which would cost more to allocate and zero per pair than to
+  /// scan), so a thread holds one EntryScanner at a time (std::logic_error otherwise).
   explicit EntryScanner(const PairTable& t);
   ~EntryScanner();
   EntryScanner(const EntryScanner&) = delete;

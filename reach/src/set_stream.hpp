@@ -14,8 +14,8 @@ namespace switchyard::reach::detail {
 /// The point sets Z(t_s) (segments = false) or segment sets of a tube, the same zonotopes as
 /// ModeTube::point_set(s) / segment_set(s) (the same expressions, bit for bit: a test compares
 /// them), built in storage reused from one sample to the next. The streamed rows of a split
-/// table visit every sample of a tube made for it, and the allocations of point_set per sample
-/// cost more than the sets' arithmetic.
+/// table visit every sample of a tube made for it, where allocating per sample (point_set)
+/// would cost more than the sets' arithmetic.
 class SetStream {
  public:
   SetStream(const ModeTube& tube, bool segments);
