@@ -935,11 +935,16 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   for (int q = 0; q < 24 && !good.empty(); ++q) cand.push_back(std::uniform_int_distribution<std::size_t>(0, good.size() - 1)(rng));
   std::sort(cand.begin(), cand.end());
   cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  // Every candidate r_i lies in the capped box inside R_i: when the tube shows X_i on all its
+  // segments for the whole R_i (XRows::whole), no trajectory leaves X_i within the samples, so
+  // the exit witness search cannot succeed and is not run (as in step 2c).
+  detail::PointAsk ask;
+  ask.exit_witness = !(T.samples > 0 && T.x->whole + 1 >= T.samples);
   for (std::size_t x : cand)
     for (std::size_t y : cand) {
       if (x == y) continue;
       const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
-      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon);
+      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, ask);
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
         pa.witness = r.witness;
