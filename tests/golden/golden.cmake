@@ -4,8 +4,9 @@
 #   cmake -DSY=switchyard -DDIFF=golden_diff -DSRC=<source dir> -DOUT=<scratch dir> -DCASE=<case>
 #         -DMODE=check|update -P golden.cmake
 #
-# CASE is `helicopter` (apps/helicopter/helicopter.toml), `three-modes` (examples/three-modes.toml)
-# or `synth<N>-seed<S>` (`switchyard synth --modes N --seed S`).
+# CASE is `helicopter` (apps/helicopter/helicopter.toml), `three-modes` (examples/three-modes.toml),
+# a library checked in as tests/golden/<case>.toml, or `synth<N>-seed<S>` (`switchyard synth
+# --modes N --seed S`).
 # check: writes the JSON into OUT/written and compares it with the golden one (golden_diff prints
 # the first differing line and the JSON around it); for a synthetic library it first checks that
 # the library itself is unchanged, so a change of the generator is told apart from a change of
@@ -36,6 +37,8 @@ if(CASE STREQUAL "helicopter")
   set(lib ${SRC}/apps/helicopter/helicopter.toml)
 elseif(CASE STREQUAL "three-modes")
   set(lib ${SRC}/examples/three-modes.toml)
+elseif(EXISTS ${GOLDEN}/${CASE}.toml)
+  set(lib ${GOLDEN}/${CASE}.toml)
 elseif(CASE MATCHES "^synth([0-9]+)-seed([0-9]+)$")
   set(archived ON)
   set(lib ${W}/${CASE}.toml)
