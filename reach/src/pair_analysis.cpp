@@ -126,11 +126,13 @@ class BoxTerms {
   bool finite_;
 };
 
-// Whether an entry row provably fails, over the box, at every sample of a block of samples
+// Whether an entry row provably fails for the box (somewhere in it: its maximum over the box
+// exceeds b, so the box test cannot pass) at every sample of a block of samples
 // (DirectionRows::blocks): a lower bound, rounded down, of the exact value whose upper bound
 // BoxTerms::holds computes. At an end x of a box side, α_s x ≥ min(min α x, max α x) and
 // d_s |x − r0| ≥ min d |x − r0| (d ≥ 0) at every sample of the block, and the row's value over
 // the box is at least its value at either end. A scan passes such blocks: the same answers.
+// (box_may_enter asks the stronger question, fails_everywhere: at every point of the box.)
 class BlockTest {
  public:
   // Inside RoundUpward (fail_above_ is rounded up).
@@ -160,7 +162,7 @@ class BlockTest {
       fail_above_[static_cast<std::size_t>(q)] = t.in.b(q) - fail_above_[static_cast<std::size_t>(q)];
   }
   bool usable() const { return usable_; }
-  bool fails(std::size_t k, Eigen::Index q) const {
+  bool fails_somewhere(std::size_t k, Eigen::Index q) const {
     const Eigen::Index mi = t_.mi;
     const double* B = t_.in.dirs[static_cast<std::size_t>(q)]->block(k);
     RoundDownward down;
@@ -242,7 +244,7 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
     if (need > K - 1) break;
     if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable() && skip_blocks) {
       const std::size_t k = s / kB;
-      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return blocks.fails(k, q); })) {
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return blocks.fails_somewhere(k, q); })) {
         // No entry in this block; the X_i rows of its segments are checked at the next sample
         // examined (shown_to resumes where it stopped).
         s = std::min(K, (k + 1) * kB) - 1;
@@ -476,7 +478,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
   // min d |x − o| there, a piecewise linear function smallest at an end of the side or at a
   // breakpoint (0, o) inside it. Such blocks are passed (no point test could enter there).
   const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite() && detail::fast_paths().block_skipping;
-  auto block_fails = [&](std::size_t k, Eigen::Index q) {
+  auto fails_everywhere = [&](std::size_t k, Eigen::Index q) {
     const double* B = t.in.dirs[static_cast<std::size_t>(q)]->block(k);
     const Eigen::Index mi = t.mi;
     double v = 0.0;
@@ -499,7 +501,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) return false;
     if (s % kB == 0 && t.n_in > 0 && finite_box) {
-      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return block_fails(s / kB, q); })) {
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return fails_everywhere(s / kB, q); })) {
         s = std::min(K, (s / kB + 1) * kB) - 1;  // (the X_i rows of its segments: at the next sample)
         continue;
       }
