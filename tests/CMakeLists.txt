@@ -39,6 +39,9 @@ if(SWITCHYARD_BUILD_APPS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
     add_subdirectory(apps)
   endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/golden/CMakeLists.txt)
+    add_subdirectory(golden)
+  endif()
 endif()
 
 # The exported C guards against the C++ supervisor (docs/supervisor.md): the system C compiler

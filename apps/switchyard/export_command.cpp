@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -92,6 +93,39 @@ sg::Plan read_plan_json(const std::string& path, const sg::ModeLibrary& lib) {
   }
 }
 
+/// A box inside both: the coordinatewise tighter bounds, open when either box is open (so it
+/// lies inside the intersection whatever the boundaries).
+Box inner_intersection(const Box& a, const Box& b) {
+  const bool open = a.boundary() == Boundary::Open || b.boundary() == Boundary::Open;
+  return Box(a.lower().cwiseMax(b.lower()), a.upper().cwiseMin(b.upper()), open ? Boundary::Open : Boundary::Closed);
+}
+
+/// A plan read from a file is trusted only as far as the library's own graph proves it: each
+/// switch must be a transition of `graph` whose R_i^ij and R_j^ij hold the plan's references;
+/// the entry times and the allowed reference boxes are then taken from the graph, not the file.
+void verify_plan(const sg::ConsistentGraph& graph, const sg::ModeLibrary& lib, sg::Plan& plan) {
+  for (std::size_t k = 0; k < plan.switches.size(); ++k) {
+    sg::PlanSwitch& w = plan.switches[k];
+    const Eigen::VectorXd& ri = plan.steps[k].reference;
+    const Eigen::VectorXd& rj = plan.steps[k + 1].reference;
+    std::optional<std::size_t> found;
+    for (std::size_t t = 0; t < graph.transitions.size() && !found; ++t) {
+      const sg::Transition& x = graph.transitions[t];
+      if (x.from == w.from && x.to == w.to && contains(x.from_refs, ri).holds() && contains(x.to_refs, rj).holds()) found = t;
+    }
+    if (!found) {
+      throw ExitWith{kUsage, fmt::format("--plan: switch {} ({} -> {} at r = {}, {}) is not a proven transition of the library's graph",
+                                         k, lib.modes[w.from].name, lib.modes[w.to].name, sg::format_vector(ri), sg::format_vector(rj))};
+    }
+    const sg::Transition& x = graph.transitions[*found];
+    w.transition = static_cast<std::uint32_t>(*found);
+    w.entry_lower = x.entry_lower;
+    w.entry_upper = x.entry_upper;
+    plan.steps[k].allowed = k == 0 ? x.from_refs : inner_intersection(plan.steps[k].allowed, x.from_refs);
+    plan.steps[k + 1].allowed = x.to_refs;
+  }
+}
+
 int run_export(const Options& o) {
   if (o.graph == !o.plan_path.empty()) throw ExitWith{kUsage, "export: give exactly one of --plan PLAN.json and --graph"};
   if (!graph::valid_library_name(o.name)) {
@@ -120,11 +154,13 @@ int run_export(const Options& o) {
   const sg::ModeLibrary lib = load(o.library);
   supervisor::GuardTable table;
   try {
+    const sg::BuiltGraph b = build(lib, sg::BuildOptions::from(lib.analysis));
     if (o.graph) {
-      const sg::BuiltGraph b = build(lib, sg::BuildOptions::from(lib.analysis));
       table = sg::guard_table(lib.modes, b.graph);
     } else {
-      table = sg::guard_table(lib.modes, read_plan_json(o.plan_path, lib));
+      sg::Plan plan = read_plan_json(o.plan_path, lib);
+      verify_plan(b.graph, lib, plan);
+      table = sg::guard_table(lib.modes, plan);
     }
   } catch (const std::invalid_argument& e) {
     throw ExitWith{kUsage, e.what()};

@@ -8,14 +8,6 @@ namespace sg = switchyard::graph;
 
 namespace {
 
-const char* kind_name(sg::RejectionKind k) {
-  switch (k) {
-    case sg::RejectionKind::NotConsistent: return "not consistent";
-    case sg::RejectionKind::NotProduct: return "not a product";
-    default: return "unknown";
-  }
-}
-
 void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGraph& b, bool verbose) {
   const sg::ConsistentGraph& g = b.graph;
   std::size_t nc = 0, np = 0, nu = 0, cover = 0;
@@ -28,7 +20,8 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
   out("library {}: {} modes over [{}]\n", lib.name.empty() ? "(unnamed)" : lib.name, g.modes.size(), fmt::join(lib.states, ", "));
   out("transitions: {} of {} ordered pairs (edge density {:.4f}){}\n", g.transitions.size(), g.modes.size() * g.modes.size(),
       g.edge_density(), cover ? fmt::format(", {} of them product-cover pieces (beyond the paper)", cover) : std::string());
-  out("rejected: {} not consistent, {} not a product, {} unknown\n", nc, np, nu);
+  out("rejected: {} {}, {} {}, {} {}\n", nc, sg::to_string(sg::RejectionKind::NotConsistent), np,
+      sg::to_string(sg::RejectionKind::NotProduct), nu, sg::to_string(sg::RejectionKind::Unknown));
   out("submodes: {}, submode links: {}\n", g.submode_count(), g.link_count());
   out("time: tubes {:.3f} s, pairs {:.3f} s, Algorithm 1 graph {:.3f} s\n", b.timings.tubes, b.timings.pairs, b.timings.graph);
   if (!verbose) return;
@@ -37,7 +30,7 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
         sg::format_box(x.from_refs), sg::format_box(x.to_refs), x.entry_lower, x.entry_upper,
         x.origin == sg::Origin::ProductCover ? " [product cover]" : "");
   }
-  for (const auto& r : g.rejected) out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], kind_name(r.kind), r.reason);
+  for (const auto& r : g.rejected) out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], sg::to_string(r.kind), r.reason);
 }
 
 struct GraphArgs {

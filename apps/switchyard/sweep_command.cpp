@@ -42,16 +42,6 @@ double axis(const Box& R, Eigen::Index k, int g, int grid, double extent) {
   return grid == 1 ? (lo + hi) / 2 : lo + (hi - lo) * g / (grid - 1);
 }
 
-const char* verdict_name(sr::Consistency v) {
-  return v == sr::Consistency::Consistent ? "consistent" : v == sr::Consistency::NotConsistent ? "not-consistent" : "unknown";
-}
-
-const char* shape_name(sr::ProductShape s) {
-  return s == sr::ProductShape::Product ? "product" : s == sr::ProductShape::NotProduct ? "not a product"
-                                                  : s == sr::ProductShape::Empty     ? "empty"
-                                                                                     : "unknown";
-}
-
 int run_sweep(const SweepArgs& a) {
   Outputs outputs({a.library});
   sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
@@ -101,10 +91,12 @@ int run_sweep(const SweepArgs& a) {
     nu += r.verdict == sr::Consistency::Unknown;
     for (Eigen::Index k = 0; k < di; ++k) csv += fmt::format("{},", ri[c](k));
     for (Eigen::Index k = 0; k < dj; ++k) csv += fmt::format("{},", rj[c](k));
-    csv += fmt::format("{},{},{}\n", verdict_name(r.verdict), r.entry_lower, r.entry_upper);
+    csv += fmt::format("{},{},{}\n", sr::to_string(r.verdict), r.entry_lower, r.entry_upper);
   }
-  out("sweep ({}, {}): {} reference pairs: {} consistent, {} not consistent, {} unknown\n", mi.name, mj.name, count, nc, nn, nu);
-  out("analyse_pair: R^ij is {}{}: {}\n", shape_name(pa.shape),
+  out("sweep ({}, {}): {} reference pairs: {} {}, {} {}, {} {}\n", mi.name, mj.name, count, nc,
+      sr::to_string(sr::Consistency::Consistent), nn, sr::to_string(sr::Consistency::NotConsistent), nu,
+      sr::to_string(sr::Consistency::Unknown));
+  out("analyse_pair: R^ij is {}{}: {}\n", sr::to_string(pa.shape),
       pa.from_refs && pa.to_refs ? fmt::format(" ({} x {})", sg::format_box(*pa.from_refs), sg::format_box(*pa.to_refs)) : std::string(),
       pa.reason);
   Outputs::write(csv_out, csv_out != nullptr ? csv : std::string());

@@ -12,8 +12,10 @@
 #include <fmt/format.h>
 
 #include "consistency_detail.hpp"
+#include "fast_paths.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
+#include "row_order.hpp"
 
 namespace switchyard::reach {
 namespace {
@@ -124,11 +126,13 @@ class BoxTerms {
   bool finite_;
 };
 
-// Whether an entry row provably fails, over the box, at every sample of a block of samples
+// Whether an entry row provably fails for the box (somewhere in it: its maximum over the box
+// exceeds b, so the box test cannot pass) at every sample of a block of samples
 // (DirectionRows::blocks): a lower bound, rounded down, of the exact value whose upper bound
 // BoxTerms::holds computes. At an end x of a box side, α_s x ≥ min(min α x, max α x) and
 // d_s |x − r0| ≥ min d |x − r0| (d ≥ 0) at every sample of the block, and the row's value over
 // the box is at least its value at either end. A scan passes such blocks: the same answers.
+// (box_may_enter asks the stronger question, fails_everywhere: at every point of the box.)
 class BlockTest {
  public:
   // Inside RoundUpward (fail_above_ is rounded up).
@@ -158,7 +162,7 @@ class BlockTest {
       fail_above_[static_cast<std::size_t>(q)] = t.in.b(q) - fail_above_[static_cast<std::size_t>(q)];
   }
   bool usable() const { return usable_; }
-  bool fails(std::size_t k, Eigen::Index q) const {
+  bool fails_somewhere(std::size_t k, Eigen::Index q) const {
     const Eigen::Index mi = t_.mi;
     const double* B = t_.in.dirs[static_cast<std::size_t>(q)]->block(k);
     RoundDownward down;
@@ -233,35 +237,24 @@ BoxScan scan_box(const PairTable& t, const RefBox& b, double horizon, XProgress*
   for (Eigen::Index q = 0; q < t.n_in; ++q) in_target[static_cast<std::size_t>(q)] = bt.target_part(t.in, q);
   const BlockTest blocks(t, b);
   constexpr std::size_t kB = detail::DirectionRows::kBlock;
+  const bool skip_blocks = detail::fast_paths().block_skipping;
   for (std::size_t s = start; s < K; ++s) {
     if (t.times[s] > horizon) break;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) break;
-    if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable()) {
+    if ((s % kB == 0 || s == start) && t.n_in > 0 && blocks.usable() && skip_blocks) {
       const std::size_t k = s / kB;
-      bool fails = blocks.fails(k, first_in);
-      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
-        if (q != first_in && blocks.fails(k, q)) {
-          fails = true;
-          first_in = q;
-        }
-      if (fails) {
-        // No entry in this block; X_i is shown up to the next sample examined, as before.
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return blocks.fails_somewhere(k, q); })) {
+        // No entry in this block; the X_i rows of its segments are checked at the next sample
+        // examined (shown_to resumes where it stopped).
         s = std::min(K, (k + 1) * kB) - 1;
         continue;
       }
     }
     if (!x.shown_to(t, bt, need)) break;
     if (!t.time_ok[s]) continue;
-    // The entry row that failed last first (as in scan_point; the order does not matter).
     auto in_holds = [&](Eigen::Index q) { return bt.holds(t.in, s, q, in_target[static_cast<std::size_t>(q)]); };
-    bool all = t.n_in == 0 || in_holds(first_in);
-    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !in_holds(q)) {
-        all = false;
-        first_in = q;
-      }
-    if (all) {
+    if (detail::all_rows_hold(t.n_in, first_in, in_holds)) {
       bs.entered = true;
       bs.entry_sample = s;
       break;
@@ -484,8 +477,8 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
   // value over both exceeds b: per coordinate, c x + d |x − o| ≥ min(min α x, max α x) +
   // min d |x − o| there, a piecewise linear function smallest at an end of the side or at a
   // breakpoint (0, o) inside it. Such blocks are passed (no point test could enter there).
-  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite();
-  auto block_fails = [&](std::size_t k, Eigen::Index q) {
+  const bool finite_box = b.lo_i.allFinite() && b.hi_i.allFinite() && detail::fast_paths().block_skipping;
+  auto fails_everywhere = [&](std::size_t k, Eigen::Index q) {
     const double* B = t.in.dirs[static_cast<std::size_t>(q)]->block(k);
     const Eigen::Index mi = t.mi;
     double v = 0.0;
@@ -508,13 +501,7 @@ bool box_may_enter(const PairTable& t, const RefBox& b, double horizon) {
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1) return false;
     if (s % kB == 0 && t.n_in > 0 && finite_box) {
-      bool fails = block_fails(s / kB, first_in);
-      for (Eigen::Index q = 0; q < t.n_in && !fails; ++q)
-        if (q != first_in && block_fails(s / kB, q)) {
-          fails = true;
-          first_in = q;
-        }
-      if (fails) {
+      if (detail::some_row(t.n_in, first_in, [&](Eigen::Index q) { return fails_everywhere(s / kB, q); })) {
         s = std::min(K, (s / kB + 1) * kB) - 1;  // (the X_i rows of its segments: at the next sample)
         continue;
       }
@@ -685,10 +672,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   for (Eigen::Index l = 0; l < dims; ++l) total *= static_cast<std::size_t>(N);
   std::vector<Eigen::VectorXd> good;  // consistent (r_i, r_j), stacked, in grid order
   // Grid points and the seed below all lie in the capped box: skip both when no point of it
-  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing). (Searching
-  // the grid by boxes of points, proving or dropping whole boxes, was tried: on the synthetic
-  // library the box scans cost twice the point tests they saved.)
-  const bool may_enter = box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
+  // can be consistent (the Unknown pairs otherwise pay the whole grid for nothing).
+  const detail::FastPaths fast = detail::fast_paths();
+  const bool may_enter =
+      !fast.box_prefilter || box_may_enter(T, RefBox{glo.head(mi), ghi.head(mi), glo.tail(mj), ghi.tail(mj)}, horizon);
   if (may_enter) {
     Eigen::VectorXd p(dims);
     std::size_t ri_count = 1;
@@ -710,6 +697,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     std::vector<double> eq_out_part;
     bool eq_inside = false;
     Eigen::Index eq_first = 0;
+    std::size_t x_fail = 0;
     for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
       bool started = false;
       for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
@@ -721,7 +709,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         }
         // Cheap filter first: pairs whose equilibrium provably never enters S_j are skipped
         // (the table's precomputed rows of the equilibrium witness, evaluated upward).
-        if (T.eq_fast) {
+        if (T.eq_fast && fast.equilibrium_filter) {
           if (rj_idx == 0) {  // the rows' r_i terms, once per r_i
             eq_out_part.resize(static_cast<std::size_t>(T.eq_out.rows()));
             for (Eigen::Index q = 0; q < T.eq_out.rows(); ++q)
@@ -731,15 +719,10 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
             for (Eigen::Index q = 0; q < T.eq_in.rows() && eq_inside; ++q)
               eq_inside = detail::row_holds(T.eq_in, q, p.data(), p.data() + mi);
           }
-          // Any row of eq_out shows it; the one that did last is tried first.
-          bool hopeless = eq_inside && T.eq_out.rows() > 0 &&
-                          detail::row_holds_from(T.eq_out, eq_first, eq_out_part[static_cast<std::size_t>(eq_first)], p.data() + mi);
-          for (Eigen::Index q = 0; q < T.eq_out.rows() && eq_inside && !hopeless; ++q)
-            if (q != eq_first &&
-                detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi)) {
-              hopeless = true;
-              eq_first = q;
-            }
+          // Any row of eq_out shows it.
+          const bool hopeless = eq_inside && detail::some_row(T.eq_out.rows(), eq_first, [&](Eigen::Index q) {
+            return detail::row_holds_from(T.eq_out, q, eq_out_part[static_cast<std::size_t>(q)], p.data() + mi);
+          });
           if (hopeless) continue;
         }
         if (!started) {
@@ -748,9 +731,13 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
           const std::size_t xf = known ? *known : detail::first_x_failure(T, p.data(), T.x->whole);
           if (!known) T.x->failures.insert(p.data(), mi, xf);
           scanner.reset(p.data(), xf);
+          x_fail = xf;
           started = true;
         }
-        if (scanner.entered(p.data() + mi, horizon)) found.emplace_back(idx, p);
+        const bool entered = fast.entry_scanner
+                                 ? scanner.entered(p.data() + mi, horizon)
+                                 : detail::scan_point(T, p.data(), p.data() + mi, horizon, {&x_fail, false}).entered;
+        if (entered) found.emplace_back(idx, p);
       }
     }
     std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -858,8 +845,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // farthest position up to its rounding), and faces whose bisection converged (its bad end
   // fails for the larger boxes too). The second round visits only the others (an unbounded
   // proposal replaced by a finite one, a proposal accepted at a fraction farther from it, a
-  // bisection stopped by its iteration cap, NaN): on the synthetic library it had nothing to
-  // do, at the cost of a face_limit pass per face.
+  // bisection stopped by its iteration cap, NaN).
   auto grow = [&](Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
     std::vector<char> settled(static_cast<std::size_t>(2 * dims), 0);
     for (int round = 0; round < 2; ++round)
@@ -951,11 +937,16 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   for (int q = 0; q < 24 && !good.empty(); ++q) cand.push_back(std::uniform_int_distribution<std::size_t>(0, good.size() - 1)(rng));
   std::sort(cand.begin(), cand.end());
   cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+  // Every candidate r_i lies in the capped box inside R_i: when the tube shows X_i on all its
+  // segments for the whole R_i (XRows::whole), no trajectory leaves X_i within the samples, so
+  // the exit witness search cannot succeed and is not run (as in step 2c).
+  detail::PointAsk ask;
+  ask.exit_witness = !(T.samples > 0 && T.x->whole + 1 >= T.samples);
   for (std::size_t x : cand)
     for (std::size_t y : cand) {
       if (x == y) continue;
       const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
-      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, true);
+      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, ask);
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
         pa.witness = r.witness;

@@ -12,7 +12,9 @@
 
 #include <switchyard/sets.hpp>
 
+#include "fast_paths.hpp"
 #include "internal.hpp"
+#include "row_order.hpp"
 #include "set_stream.hpp"
 
 namespace switchyard::reach::detail {
@@ -28,8 +30,8 @@ void mix_d(std::uint64_t& h, double d) {
   std::memcpy(&v, &d, sizeof(v));
   mix(h, v);
 }
-// (a Ref: vectors are read in place, not copied into a temporary matrix, which was most of the
-// cost of a fingerprint; one is taken per pair of a graph build)
+// (a Ref: vectors are read in place, not copied into a temporary matrix; fingerprints are taken
+// per pair of a graph build)
 void mix_m(std::uint64_t& h, const Eigen::Ref<const Eigen::MatrixXd>& M) {
   mix(h, static_cast<std::uint64_t>(M.rows()));
   mix(h, static_cast<std::uint64_t>(M.cols()));
@@ -332,7 +334,7 @@ struct DirectionSource {
 };
 
 // lower(b − |b|·margin): the bound a row is tested against (the margin covers the rounding of
-// the set descriptions, as before).
+// the set descriptions).
 double row_bound(double b) {
   RoundUpward up;
   return -((-b) + std::abs(b) * kUnitMargin());
@@ -833,33 +835,22 @@ bool EntryScanner::entered(const double* rj, double horizon) {
     return block_low_[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(q)] > fail_above_[static_cast<std::size_t>(q)];
   };
   constexpr std::size_t kB = DirectionRows::kBlock;
+  const bool skip_blocks = fast_paths().block_skipping;
   for (std::size_t s = 0; s < K; ++s) {  // scan_point's loop with a known x_fail
     if (t_.times[s] > horizon) return false;
     const std::size_t need = std::max<std::size_t>(s, 1);
     if (need > K - 1 || need > x_fail_) return false;
-    if (s % kB == 0 && n > 0) {
+    if (s % kB == 0 && n > 0 && skip_blocks) {
       const std::size_t k = s / kB;
       if (k >= blocks_) fill_blocks_to(k);
-      bool fails = block_fails(k, first_in_);
-      for (Eigen::Index q = 0; q < n && !fails; ++q)
-        if (q != first_in_ && block_fails(k, q)) {
-          fails = true;
-          first_in_ = q;
-        }
-      if (fails) {
+      if (some_row(n, first_in_, [&](Eigen::Index q) { return block_fails(k, q); })) {
         s = std::min(K, (k + 1) * kB) - 1;  // no entry in this block (the checks above recur at the next sample)
         continue;
       }
     }
     if (!t_.time_ok[s]) continue;
     if (s >= filled_) fill_to(s);
-    bool all = n == 0 || holds(s, first_in_);
-    for (Eigen::Index q = 0; q < n && all; ++q)
-      if (q != first_in_ && !holds(s, q)) {
-        all = false;
-        first_in_ = q;
-      }
-    if (all) {
+    if (all_rows_hold(n, first_in_, [&](Eigen::Index q) { return holds(s, q); })) {
       hint_ = s;
       return true;
     }
@@ -882,9 +873,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
   PointScan ps;
   const std::size_t K = t.samples;
   const PointTerms pt(t, ri, rj);
-  // The entry row that failed last is tried first: failures persist from one sample to the next,
-  // and the verdict (all rows hold) does not depend on the order.
-  Eigen::Index first_in = 0;
+  Eigen::Index first_in = 0;  // the entry row tried first (row_order.hpp)
   std::size_t checked_x = 0;  // segments [0, checked_x) shown inside X_i
   const RowParts in_target(pt, t.in);
   for (std::size_t s = 0; s < K; ++s) {
@@ -919,13 +908,7 @@ PointScan scan_point(const PairTable& t, const double* ri, const double* rj, dou
       }
     }
     if (!t.time_ok[s]) continue;
-    bool all = t.n_in == 0 || pt.holds(t.in, s, first_in, in_target[first_in]);
-    for (Eigen::Index q = 0; q < t.n_in && all; ++q)
-      if (q != first_in && !pt.holds(t.in, s, q, in_target[q])) {
-        all = false;
-        first_in = q;
-      }
-    if (all) {
+    if (all_rows_hold(t.n_in, first_in, [&](Eigen::Index q) { return pt.holds(t.in, s, q, in_target[q]); })) {
       ps.entered = true;
       ps.entry_sample = s;
       break;
@@ -1076,6 +1059,11 @@ std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const Setp
   auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
   (void)inserted;
   return it->second;
+}
+
+FastPaths& fast_paths() {
+  thread_local FastPaths p;
+  return p;
 }
 
 }  // namespace switchyard::reach::detail

@@ -215,6 +215,37 @@ def test_resources():
     run(["graph", EXAMPLE, "--step=1e-9"], expect=2, timeout=30)
 
 
+def test_tampered_plan():
+    """export --plan trusts a plan file only as far as the library's graph proves it."""
+    import json
+    d = os.path.join(WORK, "plan")
+    os.makedirs(d, exist_ok=True)
+    plan = os.path.join(d, "plan.json")
+    run(["plan", EXAMPLE, "--from", "hold", "--to", "fast", "--from-ref=0", "--json", plan], expect=0)
+    with open(plan) as f:
+        doc = json.load(f)
+    run(["export", EXAMPLE, "--plan", plan, "--lang", "guards", "-o", os.path.join(d, "good")], expect=0)
+    early = json.loads(json.dumps(doc))
+    for w in early["switches"]:
+        w["entry_time"] = [0.0, 0.0]
+    early_path = os.path.join(d, "early.json")
+    with open(early_path, "w") as f:
+        json.dump(early, f)
+    run(["export", EXAMPLE, "--plan", early_path, "--lang", "guards", "-o", os.path.join(d, "early")], expect=0)
+    good = open(os.path.join(d, "good", "sy_guards.guards")).read()
+    got = open(os.path.join(d, "early", "sy_guards.guards")).read()
+    if good != got:
+        note("export --plan took entry times from a tampered plan file instead of the graph")
+    far = json.loads(json.dumps(doc))
+    far["references"][-1]["r"] = [100.0]
+    far_path = os.path.join(d, "far.json")
+    with open(far_path, "w") as f:
+        json.dump(far, f)
+    p = run(["export", EXAMPLE, "--plan", far_path, "--lang", "guards", "-o", os.path.join(d, "far")], expect=2)
+    if "not a proven transition" not in p.stderr:
+        note(f"export --plan with an unproven reference: {p.stderr[:300]}")
+
+
 def test_permissions_and_write_errors():
     lib = os.path.join(WORK, "lib.toml")
     d = os.path.join(WORK, "perm")
@@ -301,6 +332,7 @@ def main():
     test_flags()
     test_paths()
     test_resources()
+    test_tampered_plan()
     test_permissions_and_write_errors()
     test_signals()
     for f in failures:
