@@ -3,6 +3,7 @@
 #include <switchyard/sets/ball_approximation.hpp>
 #include <switchyard/sets/convex_hull.hpp>
 #include <switchyard/sets/interval.hpp>
+#include <switchyard/sets/limits.hpp>
 #include <switchyard/sets/pontryagin_difference.hpp>
 
 #include "check.hpp"
@@ -31,7 +32,8 @@ BallApproximation outer_zonotope(const Ball& b, int k) {
   const Eigen::Index n = b.dim();
   const double r = b.radius();
   if (n == 2) {
-    if (k < 2) detail::fail(fmt::format("outer_zonotope(Ball): expected k >= 2 generators, got {}", k));
+    if (k < 2 || k > limits::kMaxPolygonGenerators)
+      detail::fail(fmt::format("outer_zonotope(Ball): expected k in [2, {}] generators, got {}", limits::kMaxPolygonGenerators, k));
     const double h = std::numbers::pi / (2.0 * k);
     // The circumscribed 2k-gon has inradius r: edge half-length (generator length) r tan(h).
     const double len = r * std::tan(h) * (1 + 8 * kSlack);
@@ -45,7 +47,8 @@ BallApproximation inner_zonotope(const Ball& b, int k) {
   const Eigen::Index n = b.dim();
   const double r = b.radius();
   if (n == 2) {
-    if (k < 2) detail::fail(fmt::format("inner_zonotope(Ball): expected k >= 2 generators, got {}", k));
+    if (k < 2 || k > limits::kMaxPolygonGenerators)
+      detail::fail(fmt::format("inner_zonotope(Ball): expected k in [2, {}] generators, got {}", limits::kMaxPolygonGenerators, k));
     const double h = std::numbers::pi / (2.0 * k);
     // The inscribed 2k-gon has circumradius r: generator length r sin(h).
     const double len = r * std::sin(h) * (1 - 8 * kSlack);
@@ -76,10 +79,13 @@ HPolytope pontryagin_difference(const HPolytope& p, const Zonotope& z) {
         for (Eigen::Index i = 0; i < n; ++i) u += a(i) * z.generators()(i, j), v += (-a(i)) * z.generators()(i, j);
         h += std::max(u, v);
       }
-      b(k) = -(h - p.b()(k));  // +inf stays +inf
+      b(k) = p.b()(k) == std::numeric_limits<double>::infinity() ? p.b()(k) : -(h - p.b()(k));  // +inf stays +inf
     }
     memory_barrier();
   }
+  for (Eigen::Index k = 0; k < b.size(); ++k)
+    if (!(b(k) > -std::numeric_limits<double>::infinity()))
+      detail::fail(fmt::format("pontryagin_difference(HPolytope, Zonotope): the offset of row {} overflows to -inf", k));
   return HPolytope(p.A(), std::move(b), p.boundary());
 }
 
@@ -96,6 +102,11 @@ std::optional<Box> pontryagin_difference(const Box& bx, const Zonotope& z) {
     hi = -((z.center() + s) - bx.upper());
     memory_barrier();
   }
+  // Free coordinates stay free (also when s overflows, where inf - inf would give NaN).
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (bx.lower()(i) == -std::numeric_limits<double>::infinity()) lo(i) = bx.lower()(i);
+    if (bx.upper()(i) == std::numeric_limits<double>::infinity()) hi(i) = bx.upper()(i);
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!(lo(i) <= hi(i))) return std::nullopt;
     if (bx.boundary() == Boundary::Open && lo(i) == hi(i)) return std::nullopt;
@@ -109,11 +120,12 @@ Zonotope convex_hull_enclosure(const Zonotope& a, const Zonotope& b) {
   const Zonotope& small = a.num_generators() >= b.num_generators() ? b : a;
   const Eigen::Index n = a.dim(), k = small.num_generators(), extra = big.num_generators() - k;
   Eigen::MatrixXd g(n, 2 * k + 1 + extra);
-  g.leftCols(k) = 0.5 * (big.generators().leftCols(k) + small.generators());
-  g.col(k) = 0.5 * (big.center() - small.center());
-  g.middleCols(k + 1, k) = 0.5 * (big.generators().leftCols(k) - small.generators());
+  // Halves first (x/2 ± y/2 cannot overflow where (x ± y)/2 can).
+  g.leftCols(k) = 0.5 * big.generators().leftCols(k) + 0.5 * small.generators();
+  g.col(k) = 0.5 * big.center() - 0.5 * small.center();
+  g.middleCols(k + 1, k) = 0.5 * big.generators().leftCols(k) - 0.5 * small.generators();
   g.rightCols(extra) = big.generators().rightCols(extra);
-  return Zonotope(0.5 * (a.center() + b.center()), std::move(g));
+  return Zonotope(0.5 * a.center() + 0.5 * b.center(), std::move(g));
 }
 
 }  // namespace switchyard

@@ -63,6 +63,25 @@ struct Range {
 
 namespace detail {
 
+void check_options(const ContainmentOptions& o, const char* what) {
+  if (o.max_facets < 0 || o.max_facets > limits::kMaxFacets)
+    fail(fmt::format("{}: expected ContainmentOptions::max_facets in [0, {}], got {}", what, limits::kMaxFacets, o.max_facets));
+  if (o.max_vertex_log2 < 0 || o.max_vertex_log2 > limits::kMaxVertexLog2)
+    fail(fmt::format("{}: expected ContainmentOptions::max_vertex_log2 in [0, {}], got {}", what, limits::kMaxVertexLog2,
+                     o.max_vertex_log2));
+}
+
+void check_lp_size(Eigen::Index n, Eigen::Index m_outer, Eigen::Index m_inner, const char* what) {
+  // Coefficients of the LP (lp.cpp): 2 n per (Gamma_ij, beta_i) pair, 2 per norm-row entry.
+  const double nnz = (2.0 * static_cast<double>(n) + 2.0) * static_cast<double>(m_outer) * (static_cast<double>(m_inner) + 1.0) +
+                     static_cast<double>(m_outer);
+  if (nnz > limits::kMaxLpNonzeros)
+    throw SizeLimitError(fmt::format(
+        "{}: the containment LP would have about {:.3g} non-zero coefficients (n = {}, {} outer and {} inner generators), "
+        "more than the limit {:.3g} (limits::kMaxLpNonzeros); reduce the order of the zonotopes first",
+        what, nnz, n, m_outer, m_inner, limits::kMaxLpNonzeros));
+}
+
 Eigen::VectorXd sign_pattern(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   Eigen::VectorXd xi(z.num_generators());
   for (Eigen::Index j = 0; j < z.num_generators(); ++j) xi(j) = z.generators().col(j).dot(d) >= 0 ? 1.0 : -1.0;
@@ -221,7 +240,9 @@ ZonotopeTest ball_contains(const Ball& outer, const Zonotope& inner, const Conta
   const Eigen::Index m = inner.num_generators();
   // ||x - p||^2 is convex, so its maximum over the zonotope is attained at a vertex; every
   // vertex is c + G xi for a sign vector xi.
-  if (inner.dim() == 2) {
+  // 2-D: the 2 m vertices of the polygon, O(m) work each.
+  const double md = static_cast<double>(m);
+  if (inner.dim() == 2 && 2 * md * md <= limits::kMaxVertexWork) {
     const GeneratorChain2d chain = generator_chain_2d(inner);
     int k = 0, chain_side = 0;
     auto next = [&](Eigen::VectorXd& xi) {
@@ -249,7 +270,9 @@ ZonotopeTest ball_contains(const Ball& outer, const Zonotope& inner, const Conta
   std::vector<Eigen::Index> nz;
   for (Eigen::Index j = 0; j < m; ++j)
     if (!inner.generators().col(j).isZero(0)) nz.push_back(j);
-  if (static_cast<int>(nz.size()) <= options.max_vertex_log2) {
+  const auto nzd = static_cast<double>(nz.size());
+  if (static_cast<long>(nz.size()) <= options.max_vertex_log2 &&
+      std::ldexp(1.0, static_cast<int>(nz.size())) * static_cast<double>(inner.dim()) * nzd <= limits::kMaxVertexWork) {
     const std::uint64_t count = std::uint64_t{1} << nz.size();
     std::uint64_t s = 0;
     auto next = [&](Eigen::VectorXd& xi) {
@@ -291,8 +314,10 @@ ZonotopeTest ball_contains(const Ball& outer, const Zonotope& inner, const Conta
     if (ok) return {make(Verdict::Contained, false, "ball-bound"), {}};
   }
   // Search for a vertex outside: ascend ||x - p|| by xi <- sign(G^T (x - p)) from a few starts.
+  // (At most 16 axis starts, so the search costs O(n m) per start and iteration.)
   Eigen::VectorXd best;
-  for (int start = 0; start <= inner.dim(); ++start) {
+  const Eigen::Index starts = std::min<Eigen::Index>(inner.dim(), 16);
+  for (Eigen::Index start = 0; start <= starts; ++start) {
     Eigen::VectorXd d = start == 0 ? Eigen::VectorXd(inner.center() - outer.center())
                                    : Eigen::VectorXd(Eigen::VectorXd::Unit(inner.dim(), start - 1));
     if (d.isZero(0)) d = Eigen::VectorXd::Ones(inner.dim());
@@ -333,11 +358,13 @@ ContainmentResult contains(const HPolytope& outer, const Zonotope& inner) {
 }
 
 ContainmentResult contains(const Ball& outer, const Zonotope& inner, const ContainmentOptions& options) {
+  detail::check_options(options, "contains(Ball, Zonotope)");
   return detail::with_witness(detail::ball_contains(outer, inner, options), inner);
 }
 
 ContainmentResult contains(const ProductSet& outer, const Zonotope& inner, const ContainmentOptions& options) {
   detail::require_same_dim(outer.dim(), inner.dim(), "contains(ProductSet, Zonotope)");
+  detail::check_options(options, "contains(ProductSet, Zonotope)");
   bool exact = true;
   bool unknown = false;
   for (const auto& block : outer.blocks()) {

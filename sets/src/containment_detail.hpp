@@ -17,6 +17,13 @@ ZonotopeTest hpolytope_contains(const HPolytope& outer, const Zonotope& inner);
 ZonotopeTest ball_contains(const Ball& outer, const Zonotope& inner, const ContainmentOptions& options);
 ZonotopeTest zonotope_contains(const Zonotope& outer, const Zonotope& inner, const ContainmentOptions& options);
 
+/// Throws std::invalid_argument unless every field of `o` is in its documented range.
+void check_options(const ContainmentOptions& o, const char* what);
+
+/// Throws SizeLimitError when the Sadraddini-Tedrake LP for outer (m_outer non-zero
+/// generators) ⊇ inner would exceed limits::kMaxLpNonzeros.
+void check_lp_size(Eigen::Index n, Eigen::Index m_outer, Eigen::Index m_inner, const char* what);
+
 /// Fills result.witness = c + G xi for a NotContained test.
 inline ContainmentResult with_witness(ZonotopeTest t, const Zonotope& inner) {
   if (t.result.verdict == Verdict::NotContained && !t.result.witness)

@@ -2,6 +2,7 @@
 
 #include <switchyard/sets/conversions.hpp>
 #include <switchyard/sets/interval.hpp>
+#include <switchyard/sets/limits.hpp>
 #include <switchyard/sets/support.hpp>
 
 #include "check.hpp"
@@ -35,6 +36,11 @@ long facet_count_bound(Eigen::Index m, Eigen::Index n) {
     if (c > static_cast<long double>(LONG_MAX / 4)) return LONG_MAX;
   }
   return 2 * static_cast<long>(std::llround(c));
+}
+
+double facet_work(long count, Eigen::Index n, Eigen::Index m_total) {
+  const double nd = static_cast<double>(n);
+  return 0.5 * static_cast<double>(count) * (nd * nd * nd + nd * static_cast<double>(m_total));
 }
 
 namespace {
@@ -130,10 +136,17 @@ FacetNormals facet_normals(const Zonotope& z) {
 }  // namespace detail
 
 HPolytope halfspaces(const Zonotope& z, long max_facets) {
+  if (max_facets < 0 || max_facets > limits::kMaxFacets)
+    detail::fail(fmt::format("halfspaces(Zonotope): expected max_facets in [0, {}], got {}", limits::kMaxFacets, max_facets));
   const std::vector<Eigen::Index> nz = detail::nonzero_generators(z);
   const long count = detail::facet_count_bound(static_cast<Eigen::Index>(nz.size()), z.dim());
   if (count > max_facets)
-    detail::fail(fmt::format("halfspaces(Zonotope): expected at most {} facets, this zonotope may have {}", max_facets, count));
+    throw SizeLimitError(
+        fmt::format("halfspaces(Zonotope): expected at most {} facets, this zonotope may have {}", max_facets, count));
+  if (detail::facet_work(count, z.dim(), static_cast<Eigen::Index>(nz.size())) > limits::kMaxFacetWork)
+    throw SizeLimitError(fmt::format(
+        "halfspaces(Zonotope): {} facets in dimension {} exceed the work limit limits::kMaxFacetWork = {:.3g} flops", count,
+        z.dim(), limits::kMaxFacetWork));
   Eigen::MatrixXd Gnz(z.dim(), static_cast<Eigen::Index>(nz.size()));
   for (std::size_t k = 0; k < nz.size(); ++k) Gnz.col(static_cast<Eigen::Index>(k)) = z.generators().col(nz[k]);
   if (!detail::certified_basis(Gnz))

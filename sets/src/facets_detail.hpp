@@ -27,6 +27,10 @@ struct FacetNormals {
 /// bound otherwise); saturates at LONG_MAX.
 long facet_count_bound(Eigen::Index m, Eigen::Index n);
 
+/// Estimated flops of facet enumeration and the support comparisons: `count` facets (2 per
+/// normal), each a verified n x n solve plus O(n) per generator of `m_total` (both sets).
+double facet_work(long count, Eigen::Index n, Eigen::Index m_total);
+
 /// The normals of all (n-1)-subsets of the non-zero generators. Exactly parallel subsets
 /// (provably rank-deficient, as in 2-D/3-D with sign-exact determinants) are skipped.
 /// Precondition: facet_count_bound(...) is acceptable to the caller.

@@ -3,13 +3,25 @@
 #include <ClpSimplex.hpp>
 #include <CoinPackedMatrix.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace switchyard::detail {
 
 std::optional<StLp> solve_st_lp(const Zonotope& outer, const Zonotope& inner) {
   const Eigen::Index n = outer.dim(), my = outer.num_generators(), mx = inner.num_generators();
-  const Eigen::MatrixXd& Gy = outer.generators();
+  // The LP is invariant under a common scaling of G_y, G_x and c_x - c_y (Gamma, beta and t do
+  // not change). Scale by a power of two to magnitudes <= 1: Clp aborts (assertion) on bounds
+  // beyond 1e100, and c_x - c_y could overflow. (Tiny entries may round; the caller verifies the
+  // solution against the unscaled data.)
+  double big = std::max(outer.generators().cwiseAbs().maxCoeff(), outer.center().cwiseAbs().maxCoeff());
+  if (inner.num_generators() > 0) big = std::max(big, inner.generators().cwiseAbs().maxCoeff());
+  big = std::max(big, inner.center().cwiseAbs().maxCoeff());
+  const int k = big > 0 ? std::ilogb(big) + 1 : 0;
+  const Eigen::MatrixXd Gy = outer.generators() * std::ldexp(1.0, -k);
+  const Eigen::MatrixXd Gx = inner.generators() * std::ldexp(1.0, -k);
+  const Eigen::VectorXd dc = inner.center() * std::ldexp(1.0, -k) - outer.center() * std::ldexp(1.0, -k);
   // Variables: Gamma+_(i,j), Gamma-_(i,j) (i < my, j < mx), beta+_i, beta-_i, t; all >= 0.
   const auto gp = [mx](Eigen::Index i, Eigen::Index j) { return static_cast<int>(2 * (i * mx + j)); };
   const auto bp = [mx, my](Eigen::Index i) { return static_cast<int>(2 * my * mx + 2 * i); };
@@ -54,8 +66,8 @@ std::optional<StLp> solve_st_lp(const Zonotope& outer, const Zonotope& inner) {
   std::vector<double> rowlb(static_cast<std::size_t>(nrows)), rowub(static_cast<std::size_t>(nrows));
   for (Eigen::Index r = 0; r < n; ++r) {
     for (Eigen::Index j = 0; j < mx; ++j)
-      rowlb[static_cast<std::size_t>(eq(r, j))] = rowub[static_cast<std::size_t>(eq(r, j))] = inner.generators()(r, j);
-    const double d = inner.center()(r) - outer.center()(r);
+      rowlb[static_cast<std::size_t>(eq(r, j))] = rowub[static_cast<std::size_t>(eq(r, j))] = Gx(r, j);
+    const double d = dc(r);
     rowlb[static_cast<std::size_t>(cr(r))] = rowub[static_cast<std::size_t>(cr(r))] = d;
   }
   for (Eigen::Index i = 0; i < my; ++i) {

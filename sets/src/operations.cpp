@@ -75,6 +75,7 @@ Box minkowski_sum(const Box& a, const Box& b) {
 
 Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& z) {
   detail::require_same_dim(z.dim(), M.cols(), "linear_map(M, Zonotope): columns of M vs dim");
+  if (M.rows() < 1) detail::fail("linear_map(M, Zonotope): expected M with at least one row (a 0-dimensional image), got 0 rows");
   detail::require_finite(M, "linear_map: M");
   // Column by column with the output in registers (kernels::small_gemm). For the small sizes
   // of reachability loops this beats Eigen's blocked GEMM, which has a setup cost.
@@ -136,7 +137,7 @@ HPolytope translate(const HPolytope& p, const Eigen::Ref<const Eigen::VectorXd>&
   Eigen::VectorXd b(p.b().size());
   {
     RoundUpward up;
-    for (Eigen::Index k = 0; k < b.size(); ++k) b(k) = p.b()(k) + p.A().row(k).dot(t);
+    for (Eigen::Index k = 0; k < b.size(); ++k) b(k) = p.b()(k) == kInf ? kInf : p.b()(k) + p.A().row(k).dot(t);
   }
   return HPolytope(p.A(), std::move(b), p.boundary());
 }
@@ -225,7 +226,11 @@ Box interval_hull(const Ball& b) {
 
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support(Zonotope, d)");
-  return z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
+  detail::require_finite(d, "support(Zonotope, d): d");
+  const double h =
+      z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
+  if (std::isnan(h)) detail::fail("support(Zonotope, d): the value overflows (+inf and -inf terms)");
+  return h;
 }
 
 namespace {
@@ -245,16 +250,17 @@ inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
 }  // namespace
 
 namespace {
-// The position of d's only non-zero entry when d is finite and has exactly one, else −1.
+// The position of d's only non-zero entry when d is finite and has exactly one, −2 when d has
+// a non-finite entry, else −1.
 Eigen::Index single_entry(const Eigen::Ref<const Eigen::VectorXd>& d) {
-  Eigen::Index p = -1;
+  Eigen::Index p = -1, nonzero = 0;
+  bool finite = true;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
-    if (!std::isfinite(d(i))) return -1;
-    if (d(i) == 0.0) continue;
-    if (p >= 0) return -1;
-    p = i;
+    finite &= std::isfinite(d(i));
+    if (d(i) != 0.0) p = i, ++nonzero;
   }
-  return p;
+  if (!finite) return -2;
+  return nonzero == 1 ? p : -1;
 }
 }  // namespace
 
@@ -267,7 +273,9 @@ double support_upper_sums(const Zonotope& z, const Eigen::Ref<const Eigen::Vecto
   // without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
   // remaining columns one by one), give the same bits in a fraction of the time. (Two non-zero
   // entries would too, but the vector kernel measured faster for them.)
-  if (const Eigen::Index p = single_entry(d); p >= 0) {
+  const Eigen::Index p = single_entry(d);
+  if (p == -2) detail::fail("support_upper(Zonotope, d): d: expected finite entries (no NaN or infinity)");
+  if (p >= 0) {
     const double* G = z.generators().data();
     const Eigen::Index cols = z.num_generators();
     const double dp = d(p);
@@ -339,6 +347,7 @@ void axis_supports_upper(const Zonotope& z, double* upper, double* lower_neg) {
 
 double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_lower(Zonotope, d)");
+  detail::require_finite(d, "support_lower(Zonotope, d): d");
   const Eigen::Index n = z.dim();
   RoundUpward up;
   // Accumulate an upper bound of -h(d) and negate at the end.
@@ -354,6 +363,7 @@ double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
 
 Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_point(Zonotope, d)");
+  detail::require_finite(d, "support_point(Zonotope, d): d");
   Eigen::VectorXd x = z.center();
   for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
     if (z.generators().col(j).dot(d) >= 0)
@@ -366,6 +376,7 @@ Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::V
 
 double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(b.dim(), d.size(), "support(Box, d)");
+  detail::require_finite(d, "support(Box, d): d");
   double s = 0;
   for (Eigen::Index i = 0; i < b.dim(); ++i) {
     if (d(i) > 0)
@@ -378,7 +389,10 @@ double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
 
 double support(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(b.dim(), d.size(), "support(Ball, d)");
-  return b.center().dot(d) + b.radius() * d.norm();
+  detail::require_finite(d, "support(Ball, d): d");
+  const double h = b.center().dot(d) + b.radius() * d.norm();
+  if (std::isnan(h)) detail::fail("support(Ball, d): the value overflows (+inf and -inf terms)");
+  return h;
 }
 
 // --- conversions ------------------------------------------------------------------------------

@@ -15,6 +15,12 @@ namespace switchyard {
 
 namespace {
 
+void check_method(ReductionMethod method) {
+  if (method != ReductionMethod::Girard && method != ReductionMethod::Combastel && method != ReductionMethod::Pca)
+    detail::fail(fmt::format("reduce_order: expected ReductionMethod Girard, Combastel or Pca, got the value {}",
+                             static_cast<int>(method)));
+}
+
 // Indices of the `keep` generators with the largest score, in increasing column order.
 // Scratch buffers are thread_local so that reduction in a loop does not allocate them anew.
 const std::vector<Eigen::Index>& top_generators(const Eigen::MatrixXd& G, Eigen::Index keep, ReductionMethod method) {
@@ -74,6 +80,7 @@ Eigen::VectorXd removed_box(const Eigen::MatrixXd& G, const std::vector<Eigen::I
 }  // namespace
 
 Zonotope reduce_order(Zonotope&& z, double order, ReductionMethod method) {
+  check_method(method);
   if (method == ReductionMethod::Pca) return reduce_order(static_cast<const Zonotope&>(z), order, method);
   if (!(order >= 1)) detail::fail(fmt::format("reduce_order: expected order >= 1, got {}", order));
   const Eigen::Index n = z.dim(), m = z.num_generators();
@@ -117,6 +124,7 @@ Zonotope reduce_order(Zonotope&& z, double order, ReductionMethod method) {
 }
 
 Zonotope reduce_order(const Zonotope& z, double order, ReductionMethod method) {
+  check_method(method);
   if (!(order >= 1)) detail::fail(fmt::format("reduce_order: expected order >= 1, got {}", order));
   const Eigen::Index n = z.dim(), m = z.num_generators();
   const double cap = std::floor(order * static_cast<double>(n));

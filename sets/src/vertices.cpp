@@ -1,3 +1,4 @@
+#include <switchyard/sets/limits.hpp>
 #include <switchyard/sets/vertices.hpp>
 
 #include "check.hpp"
@@ -73,11 +74,13 @@ std::vector<Eigen::Vector2d> vertices_2d(const Zonotope& z) {
 }
 
 std::vector<Eigen::VectorXd> sign_vertices(const Zonotope& z, int max_log2) {
+  if (max_log2 < 0 || max_log2 > limits::kMaxVertexLog2)
+    detail::fail(fmt::format("sign_vertices: expected max_log2 in [0, {}], got {}", limits::kMaxVertexLog2, max_log2));
   std::vector<Eigen::Index> nz;
   for (Eigen::Index j = 0; j < z.num_generators(); ++j)
     if (!z.generators().col(j).isZero(0)) nz.push_back(j);
-  if (static_cast<int>(nz.size()) > max_log2 || nz.size() >= 63)
-    detail::fail(fmt::format("sign_vertices: expected at most {} non-zero generators, got {}", max_log2, nz.size()));
+  if (nz.size() > static_cast<std::size_t>(max_log2))
+    throw SizeLimitError(fmt::format("sign_vertices: expected at most {} non-zero generators, got {}", max_log2, nz.size()));
   const std::uint64_t count = std::uint64_t{1} << nz.size();
   std::vector<Eigen::VectorXd> out;
   out.reserve(static_cast<std::size_t>(count));

@@ -103,18 +103,20 @@ bool verify_st(const Zonotope& outer, const Zonotope& inner, const detail::StLp&
 }
 
 // Directions that often separate: the LP dual, the axes, and normals of a few (n-1)-subsets of
-// the outer generators.
+// the outer generators. At most 64 axes, and the sampled normals (an n x (n-1) QR each) only
+// while n <= 100, so the search costs O(n (m_outer + m_inner)) per direction and stays
+// bounded for large n.
 std::optional<Eigen::VectorXd> find_separating(const Zonotope& outer, const Zonotope& inner,
                                                const std::optional<Eigen::VectorXd>& dual) {
   const Eigen::Index n = outer.dim();
   std::vector<Eigen::VectorXd> dirs;
   if (dual) dirs.push_back(*dual);
-  for (Eigen::Index i = 0; i < n; ++i) dirs.push_back(Eigen::VectorXd::Unit(n, i));
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(n, 64); ++i) dirs.push_back(Eigen::VectorXd::Unit(n, i));
   dirs.push_back(inner.center() - outer.center());
   for (const auto& d : dirs)
     for (double s : {1.0, -1.0})
       if (separates(outer, inner, s * d)) return Eigen::VectorXd(s * d);
-  if (n >= 2 && outer.num_generators() >= n - 1) {
+  if (n >= 2 && n <= 100 && outer.num_generators() >= n - 1) {
     std::mt19937_64 rng(12345);
     std::vector<Eigen::Index> idx(static_cast<std::size_t>(outer.num_generators()));
     for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = static_cast<Eigen::Index>(k);
@@ -144,7 +146,9 @@ ZonotopeTest zonotope_contains(const Zonotope& outer_in, const Zonotope& inner, 
 
   long uncertain = 0;
   bool tried_facets = false;
-  if (basis && facet_count_bound(outer.num_generators(), n) <= options.max_facets) {
+  if (basis && facet_count_bound(outer.num_generators(), n) <= options.max_facets &&
+      facet_work(facet_count_bound(outer.num_generators(), n), n, outer.num_generators() + inner.num_generators()) <=
+          limits::kMaxFacetWork) {
     tried_facets = true;
     const FacetNormals f = facet_normals(outer);
     uncertain = f.uncertain;
@@ -185,6 +189,7 @@ ZonotopeTest zonotope_contains(const Zonotope& outer_in, const Zonotope& inner, 
   const char* method = tried_facets ? "facets+lp" : "lp";
   std::optional<Eigen::VectorXd> dual;
   if (basis) {
+    check_lp_size(n, outer.num_generators(), inner.num_generators(), "contains(Zonotope, Zonotope)");
     const std::optional<StLp> lp = solve_st_lp(outer, inner);
     if (lp) {
       dual = lp->center_dual;
@@ -198,12 +203,14 @@ ZonotopeTest zonotope_contains(const Zonotope& outer_in, const Zonotope& inner, 
 }  // namespace detail
 
 ContainmentResult contains(const Zonotope& outer, const Zonotope& inner, const ContainmentOptions& options) {
+  detail::check_options(options, "contains(Zonotope, Zonotope)");
   return detail::with_witness(detail::zonotope_contains(outer, inner, options), inner);
 }
 
 ContainmentResult contains(const Zonotope& outer, const Eigen::Ref<const Eigen::VectorXd>& x, const ContainmentOptions& options) {
   detail::require_same_dim(outer.dim(), x.size(), "contains(Zonotope, point)");
   detail::require_finite(x, "contains(Zonotope, point): point");
+  detail::check_options(options, "contains(Zonotope, point)");
   // The center is in every zonotope (β = 0): no facets needed (it is the common question
   // "is w = 0 admissible?" for disturbance sets centred at 0).
   if (x == outer.center()) return ContainmentResult{Verdict::Contained, true, std::nullopt, "center of the zonotope"};
@@ -214,6 +221,7 @@ ContainmentResult contains(const Zonotope& outer, const Eigen::Ref<const Eigen::
 
 ContainmentResult contains(const Zonotope& outer, const Box& inner, const ContainmentOptions& options) {
   detail::require_same_dim(outer.dim(), inner.dim(), "contains(Zonotope, Box)");
+  detail::check_options(options, "contains(Zonotope, Box)");
   const Eigen::Index n = inner.dim();
   if (inner.boundary() == Boundary::Open)
     for (Eigen::Index i = 0; i < n; ++i)

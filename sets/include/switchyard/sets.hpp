@@ -13,6 +13,7 @@
 #include <switchyard/sets/hpolytope.hpp>
 #include <switchyard/sets/interval.hpp>
 #include <switchyard/sets/interval_hull.hpp>
+#include <switchyard/sets/limits.hpp>
 #include <switchyard/sets/linear_map.hpp>
 #include <switchyard/sets/minkowski_sum.hpp>
 #include <switchyard/sets/product_set.hpp>

@@ -15,6 +15,7 @@
 #include <switchyard/sets/ball.hpp>
 #include <switchyard/sets/box.hpp>
 #include <switchyard/sets/hpolytope.hpp>
+#include <switchyard/sets/limits.hpp>
 #include <switchyard/sets/product_set.hpp>
 #include <switchyard/sets/zonotope.hpp>
 
@@ -36,14 +37,23 @@ struct ContainmentResult {
   bool holds() const { return verdict == Verdict::Contained; }
 };
 
-/// Tuning of the tests whose cost grows with the size of the sets.
+/// Tuning of the tests whose cost grows with the size of the sets. Every function taking
+/// options checks the ranges below first (std::invalid_argument otherwise).
 struct ContainmentOptions {
   /// Zonotope ⊆ Zonotope / Box ⊆ Zonotope: use the outer zonotope's facets while it has at
-  /// most this many, otherwise the Sadraddini-Tedrake linear program.
+  /// most this many (and their work is within limits::kMaxFacetWork), otherwise the
+  /// Sadraddini-Tedrake linear program. Range [0, limits::kMaxFacets]; 0 = always the LP.
   long max_facets = 4096;
-  /// Zonotope ⊆ Ball above 2-D: enumerate the 2^m sign vertices while m <= this.
+  /// Zonotope ⊆ Ball above 2-D: enumerate the 2^m sign vertices while m <= this (and
+  /// 2^m n m <= limits::kMaxVertexWork). Range [0, limits::kMaxVertexLog2].
   int max_vertex_log2 = 12;
 };
+
+// Size limits (limits.hpp): Zonotope ⊆ Zonotope, Box ⊆ Zonotope and point ∈ Zonotope throw
+// SizeLimitError when they would need the LP and it would have more than
+// limits::kMaxLpNonzeros non-zero coefficients (about 2 n m_outer (m_inner + 1)). Every other
+// containment test runs in time polynomial in the input with the exponential parts bounded
+// by the limits above.
 
 // --- points: inner is a single point x (size must equal outer.dim()) --------------------------
 ContainmentResult contains(const Box& outer, const Eigen::Ref<const Eigen::VectorXd>& x);
@@ -60,8 +70,9 @@ ContainmentResult contains(const ProductSet& outer, const Eigen::Ref<const Eigen
 ContainmentResult contains(const Box& outer, const Zonotope& inner);
 /// Exact: a_k . c + sum_j |a_k . g_j| <= b_k for every row.
 ContainmentResult contains(const HPolytope& outer, const Zonotope& inner);
-/// Exact in 2-D (the polygon's vertices) and above 2-D while the inner zonotope has at most
-/// 2^max_vertex_log2 sign vertices; otherwise sufficient (triangle inequality and interval hull).
+/// Exact in 2-D (the polygon's vertices, while 2 m^2 <= limits::kMaxVertexWork) and above 2-D
+/// while the inner zonotope has at most 2^max_vertex_log2 sign vertices (and 2^m n m <=
+/// limits::kMaxVertexWork); otherwise sufficient (triangle inequality and interval hull).
 ContainmentResult contains(const Ball& outer, const Zonotope& inner, const ContainmentOptions& options = {});
 /// Block by block on the projections of inner; the witness is a full-dimensional point of inner.
 ContainmentResult contains(const ProductSet& outer, const Zonotope& inner,

@@ -20,7 +20,8 @@ enum class ReductionMethod {
 /// Returns Z' ⊇ Z with at most floor(order * n) generators (Z itself when it has no more).
 /// Soundness: the box of the removed generators is computed with upward rounding, so Z' ⊇ Z
 /// holds in exact arithmetic for Girard and Combastel; for Pca the rotation is in double.
-/// Precondition: order >= 1 (std::invalid_argument otherwise).
+/// Preconditions (std::invalid_argument otherwise): order >= 1 (NaN rejected; +inf keeps Z),
+/// method one of the three enumerators.
 Zonotope reduce_order(const Zonotope& z, double order, ReductionMethod method = ReductionMethod::Girard);
 /// The same, reusing the storage of a temporary `z` (Girard and Combastel compact the kept
 /// generators in place); the result is identical.

@@ -9,8 +9,12 @@
 
 namespace switchyard {
 
-/// h_Z(d) = d . c + sum_j |d . g_j|, in double (rounded to nearest). Precondition: d.size() ==
-/// z.dim() (checked). No allocation.
+// Every function here requires d.size() == the set's dimension and d finite (checked:
+// std::invalid_argument otherwise, also for support_upper_unguarded, where the check is fused
+// into the scan of d that the sums need anyway).
+
+/// h_Z(d) = d . c + sum_j |d . g_j|, in double (rounded to nearest); std::invalid_argument when
+/// the value is NaN (terms overflowing to +inf and -inf). No allocation.
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
 /// An upper bound of h_Z(d) in exact arithmetic (computed with upward rounding).
 double support_upper(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d);
@@ -30,7 +34,7 @@ Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::V
 
 /// h_B(d) = sum_i (d_i > 0 ? d_i u_i : d_i l_i); +inf when unbounded in direction d.
 double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d);
-/// h_B(d) = d . c + r ||d||_2.
+/// h_B(d) = d . c + r ||d||_2 in double; std::invalid_argument when the value is NaN (overflow).
 double support(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& d);
 
 }  // namespace switchyard

@@ -19,7 +19,8 @@ namespace switchyard {
 std::vector<Eigen::Vector2d> vertices_2d(const Zonotope& z);
 
 /// All points c + G s for s in {-1, 1}^m with zero generators dropped (a superset of the
-/// vertices). Precondition: at most 2^max_log2 points (std::invalid_argument otherwise).
+/// vertices). Preconditions: max_log2 in [0, limits::kMaxVertexLog2] (std::invalid_argument
+/// otherwise); at most 2^max_log2 points, i.e. m <= max_log2 (SizeLimitError otherwise).
 std::vector<Eigen::VectorXd> sign_vertices(const Zonotope& z, int max_log2 = 16);
 
 }  // namespace switchyard
