@@ -7,6 +7,7 @@
 
 #include <switchyard/graph/execute.hpp>
 #include <switchyard/graph/plan.hpp>
+#include <switchyard/reach/hurwitz.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -370,14 +371,9 @@ class Reader {
     check_keys(dt, dp, {"A", "B", "disturbance"});
     const toml::node& an = require(dt, "A", dp, fmt::format("the {} x {} error dynamics matrix", k, k));
     const Eigen::MatrixXd A = matrix(an, dp + ".A", k, k);
-    {
-      Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
-      if (es.info() != Eigen::Success) fail(an, dp + ".A", "expected a Hurwitz matrix; its eigenvalues could not be computed");
-      const double abscissa = es.eigenvalues().real().maxCoeff();
-      if (!(abscissa < 0.0)) {
-        fail(an, dp + ".A",
-             fmt::format("expected a Hurwitz matrix (every eigenvalue with negative real part), found spectral abscissa {}", abscissa));
-      }
+    if (const reach::HurwitzProof hp = reach::prove_hurwitz(A); !hp.proven()) {
+      fail(an, dp + ".A",
+           fmt::format("expected a Hurwitz matrix (every eigenvalue with negative real part); {}", reach::hurwitz_failure_message(hp)));
     }
     Eigen::MatrixXd B(k, 0);
     const toml::node* bn = dt.get("B");

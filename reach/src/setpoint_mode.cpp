@@ -1,11 +1,11 @@
 #include <switchyard/reach/setpoint_mode.hpp>
+#include <switchyard/reach/hurwitz.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "internal.hpp"
@@ -215,9 +215,8 @@ void validate(const SetpointMode& mode) {
     fail(mode, fmt::format("dynamics.A must be k x k = {0}x{0} (k = tracked coordinates), got {1}x{2}", k, A.rows(),
                            A.cols()));
   if (!A.allFinite()) fail(mode, "dynamics.A has NaN or infinite entries");
-  const double abscissa = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
-  if (!(abscissa < 0.0))
-    fail(mode, fmt::format("dynamics.A is not Hurwitz: its spectral abscissa is {} (expected < 0)", abscissa));
+  if (const HurwitzProof hp = prove_hurwitz(A); !hp.proven())
+    fail(mode, fmt::format("dynamics.A: expected a Hurwitz matrix; {}", hurwitz_failure_message(hp)));
   const auto& B = mode.dynamics.B;
   if (B.rows() != k && !(B.size() == 0 && mode.dynamics.disturbance.empty()))
     fail(mode, fmt::format("dynamics.B must have k = {} rows, got {}", k, B.rows()));

@@ -3,6 +3,7 @@
 // S_i ⊆ Pre_i(S_j) (Definition 3), the sets R^ij, sweeps and simulation. See docs/reach.md.
 
 #include <switchyard/reach/expm.hpp>
+#include <switchyard/reach/hurwitz.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/pair_analysis.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
