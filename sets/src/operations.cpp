@@ -226,10 +226,14 @@ Box interval_hull(const Ball& b) {
 
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support(Zonotope, d)");
-  detail::require_finite(d, "support(Zonotope, d): d");
   const double h =
       z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
-  if (std::isnan(h)) detail::fail("support(Zonotope, d): the value overflows (+inf and -inf terms)");
+  // A non-finite entry d_i makes the term d_i c_i (and so h) infinite or NaN: a finite h proves
+  // d finite, and the check of d costs nothing on the common path.
+  if (!std::isfinite(h)) {
+    detail::require_finite(d, "support(Zonotope, d): d");
+    if (std::isnan(h)) detail::fail("support(Zonotope, d): the value overflows (+inf and -inf terms)");
+  }
   return h;
 }
 
@@ -250,17 +254,16 @@ inline DotBounds dot_bounds(const double* d, const double* x, Eigen::Index n) {
 }  // namespace
 
 namespace {
-// The position of d's only non-zero entry when d is finite and has exactly one, −2 when d has
-// a non-finite entry, else −1.
+// The position of d's only non-zero entry when d is finite and has exactly one, else −1.
 Eigen::Index single_entry(const Eigen::Ref<const Eigen::VectorXd>& d) {
-  Eigen::Index p = -1, nonzero = 0;
-  bool finite = true;
+  Eigen::Index p = -1;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
-    finite &= std::isfinite(d(i));
-    if (d(i) != 0.0) p = i, ++nonzero;
+    if (!std::isfinite(d(i))) return -1;
+    if (d(i) == 0.0) continue;
+    if (p >= 0) return -1;
+    p = i;
   }
-  if (!finite) return -2;
-  return nonzero == 1 ? p : -1;
+  return p;
 }
 }  // namespace
 
@@ -273,9 +276,7 @@ double support_upper_sums(const Zonotope& z, const Eigen::Ref<const Eigen::Vecto
   // without them, in the kernel's column order (four lanes, ((0 + 1) + (2 + 3)), then the
   // remaining columns one by one), give the same bits in a fraction of the time. (Two non-zero
   // entries would too, but the vector kernel measured faster for them.)
-  const Eigen::Index p = single_entry(d);
-  if (p == -2) detail::fail("support_upper(Zonotope, d): d: expected finite entries (no NaN or infinity)");
-  if (p >= 0) {
+  if (const Eigen::Index p = single_entry(d); p >= 0) {
     const double* G = z.generators().data();
     const Eigen::Index cols = z.num_generators();
     const double dp = d(p);
@@ -297,6 +298,9 @@ double support_upper_sums(const Zonotope& z, const Eigen::Ref<const Eigen::Vecto
   double s = dot_bounds(d.data(), z.center().data(), n).up +
              detail::kernels::abs_dot_sum_upper(z.generators().data(), n, z.num_generators(), d.data());
   opaque(s);  // computed before the caller's guard restores its rounding mode
+  // A non-finite d_i makes the center term d_i c_i infinite or NaN, and no finite or +inf term
+  // brings the sum back to a finite value: checking d only when s is not finite is exact.
+  if (!std::isfinite(s)) detail::require_finite(d, "support_upper(Zonotope, d): d");
   return s;
 }
 }  // namespace

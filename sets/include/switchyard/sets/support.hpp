@@ -10,8 +10,9 @@
 namespace switchyard {
 
 // Every function here requires d.size() == the set's dimension and d finite (checked:
-// std::invalid_argument otherwise, also for support_upper_unguarded, where the check is fused
-// into the scan of d that the sums need anyway).
+// std::invalid_argument otherwise, also for support_upper_unguarded; support and support_upper
+// check d only when their value is not finite, which a non-finite d always makes it: no cost
+// on the common path).
 
 /// h_Z(d) = d . c + sum_j |d . g_j|, in double (rounded to nearest); std::invalid_argument when
 /// the value is NaN (terms overflowing to +inf and -inf). No allocation.
