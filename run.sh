@@ -79,8 +79,14 @@ case "$cmd" in
     corpus="$fuzz_dir/corpus"
     rm -rf "$corpus" && mkdir -p "$corpus"
     cp examples/*.toml tests/apps/bad/*.toml graph/fuzz/regressions/*.toml "$corpus"/
-    "$fuzz_dir/graph/switchyard_fuzz_load_library" "$corpus" -max_total_time="${FUZZ_SECONDS:-60}" -max_len=65536 \
-      -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$fuzz_dir/"
+    # Its progress lines go to a log; the last lines are printed, all of it on a failure.
+    if ! "$fuzz_dir/graph/switchyard_fuzz_load_library" "$corpus" -max_total_time="${FUZZ_SECONDS:-60}" -max_len=65536 \
+      -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 -artifact_prefix="$fuzz_dir/" > "$fuzz_dir/fuzz.log" 2>&1; then
+      cat "$fuzz_dir/fuzz.log"
+      echo "run.sh fuzz: the fuzzer found a failure (inputs in $fuzz_dir/crash-* / leak-* / timeout-*)" >&2
+      exit 1
+    fi
+    tail -n 7 "$fuzz_dir/fuzz.log"
     ;;
   *)
     echo "usage: ./run.sh paper|test|long|bench|build|fuzz" >&2

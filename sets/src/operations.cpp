@@ -75,6 +75,7 @@ Box minkowski_sum(const Box& a, const Box& b) {
 
 Zonotope linear_map(const Eigen::Ref<const Eigen::MatrixXd>& M, const Zonotope& z) {
   detail::require_same_dim(z.dim(), M.cols(), "linear_map(M, Zonotope): columns of M vs dim");
+  if (M.rows() < 1) detail::fail("linear_map(M, Zonotope): expected M with at least one row (a 0-dimensional image), got 0 rows");
   detail::require_finite(M, "linear_map: M");
   // Column by column with the output in registers (kernels::small_gemm). For the small sizes
   // of reachability loops this beats Eigen's blocked GEMM, which has a setup cost.
@@ -136,7 +137,7 @@ HPolytope translate(const HPolytope& p, const Eigen::Ref<const Eigen::VectorXd>&
   Eigen::VectorXd b(p.b().size());
   {
     RoundUpward up;
-    for (Eigen::Index k = 0; k < b.size(); ++k) b(k) = p.b()(k) + p.A().row(k).dot(t);
+    for (Eigen::Index k = 0; k < b.size(); ++k) b(k) = p.b()(k) == kInf ? kInf : p.b()(k) + p.A().row(k).dot(t);
   }
   return HPolytope(p.A(), std::move(b), p.boundary());
 }
@@ -225,7 +226,15 @@ Box interval_hull(const Ball& b) {
 
 double support(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support(Zonotope, d)");
-  return z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
+  const double h =
+      z.center().dot(d) + detail::kernels::abs_dot_sum(z.generators().data(), z.dim(), z.num_generators(), d.data());
+  // A non-finite entry d_i makes the term d_i c_i (and so h) infinite or NaN: a finite h proves
+  // d finite, and the check of d costs nothing on the common path.
+  if (!std::isfinite(h)) {
+    detail::require_finite(d, "support(Zonotope, d): d");
+    if (std::isnan(h)) detail::fail("support(Zonotope, d): the value overflows (+inf and -inf terms)");
+  }
+  return h;
 }
 
 namespace {
@@ -289,6 +298,9 @@ double support_upper_sums(const Zonotope& z, const Eigen::Ref<const Eigen::Vecto
   double s = dot_bounds(d.data(), z.center().data(), n).up +
              detail::kernels::abs_dot_sum_upper(z.generators().data(), n, z.num_generators(), d.data());
   opaque(s);  // computed before the caller's guard restores its rounding mode
+  // A non-finite d_i makes the center term d_i c_i infinite or NaN, and no finite or +inf term
+  // brings the sum back to a finite value: checking d only when s is not finite is exact.
+  if (!std::isfinite(s)) detail::require_finite(d, "support_upper(Zonotope, d): d");
   return s;
 }
 }  // namespace
@@ -339,6 +351,7 @@ void axis_supports_upper(const Zonotope& z, double* upper, double* lower_neg) {
 
 double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_lower(Zonotope, d)");
+  detail::require_finite(d, "support_lower(Zonotope, d): d");
   const Eigen::Index n = z.dim();
   RoundUpward up;
   // Accumulate an upper bound of -h(d) and negate at the end.
@@ -354,6 +367,7 @@ double support_lower(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>&
 
 Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(z.dim(), d.size(), "support_point(Zonotope, d)");
+  detail::require_finite(d, "support_point(Zonotope, d): d");
   Eigen::VectorXd x = z.center();
   for (Eigen::Index j = 0; j < z.num_generators(); ++j) {
     if (z.generators().col(j).dot(d) >= 0)
@@ -366,6 +380,7 @@ Eigen::VectorXd support_point(const Zonotope& z, const Eigen::Ref<const Eigen::V
 
 double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(b.dim(), d.size(), "support(Box, d)");
+  detail::require_finite(d, "support(Box, d): d");
   double s = 0;
   for (Eigen::Index i = 0; i < b.dim(); ++i) {
     if (d(i) > 0)
@@ -378,7 +393,10 @@ double support(const Box& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
 
 double support(const Ball& b, const Eigen::Ref<const Eigen::VectorXd>& d) {
   detail::require_same_dim(b.dim(), d.size(), "support(Ball, d)");
-  return b.center().dot(d) + b.radius() * d.norm();
+  detail::require_finite(d, "support(Ball, d): d");
+  const double h = b.center().dot(d) + b.radius() * d.norm();
+  if (std::isnan(h)) detail::fail("support(Ball, d): the value overflows (+inf and -inf terms)");
+  return h;
 }
 
 // --- conversions ------------------------------------------------------------------------------
