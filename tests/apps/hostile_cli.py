@@ -10,6 +10,7 @@ usage: hostile_cli.py SWITCHYARD EXAMPLE_LIBRARY WORK_DIR [--quick]
 """
 import hashlib
 import itertools
+import json
 import os
 import random
 import signal
@@ -217,7 +218,6 @@ def test_resources():
 
 def test_tampered_plan():
     """export --plan trusts a plan file only as far as the library's graph proves it."""
-    import json
     d = os.path.join(WORK, "plan")
     os.makedirs(d, exist_ok=True)
     plan = os.path.join(d, "plan.json")
@@ -318,10 +318,16 @@ def test_signals():
             failures.append(f"signal {sig.name}: temporary files left: {left}")
             for n in left:
                 os.remove(os.path.join(d, n))
+        # A signal may land after the outputs were renamed: then the new output must be whole.
         with open(out) as f:
-            head = f.read(16)
-        if p.returncode == -sig and head != "previous":
-            failures.append(f"signal {sig.name}: the previous output was replaced by an interrupted run")
+            text = f.read()
+        if text != "previous":
+            try:
+                complete = "modes" in json.loads(text)
+            except ValueError:
+                complete = False
+            if not complete:
+                failures.append(f"signal {sig.name}: the output holds neither the previous nor a complete new graph")
         if p.returncode not in (-sig, 0):
             failures.append(f"signal {sig.name}: exit {p.returncode}")
         failed_cases += len(failures) > before
