@@ -14,7 +14,11 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libcairo2-dev
   libosmesa6-dev libfmt-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
-  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev libmimalloc-dev fonts-dejavu-core python3)
+  libtbb-dev coinor-libclp-dev libbenchmark-dev libgraphviz-dev libmimalloc-dev fonts-dejavu-core python3
+  graphviz pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest libsqlite3-dev
+  libopenmpi-dev openmpi-bin)
+# graphviz: the `dot` program the examples pipe DOT output into; pybind11 .. pytest: the Python
+# module and its tests; libsqlite3-dev: the incremental store; Open MPI: distributed graph builds.
 # The loader's fuzz target (./run.sh fuzz) needs clang with libFuzzer's runtime.
 FUZZ_PACKAGES=(clang libclang-rt-14-dev)
 
