@@ -208,8 +208,171 @@ constexpr double kCapH = 0.73;
 
 }  // namespace
 
+namespace {
+
+// Room kept free beside the plot area (for a legend outside it), points.
+struct Reserve {
+  double right = 0.0;
+  double bottom = 0.0;
+  double min_left = 0.0;  ///< at least this much room left of the plot area (column alignment)
+};
+
+// One panel laid out in its cell.
+PanelGeom layout_panel(cairo_t* cr, const Figure& fig, std::size_t k, const Rect& cell, Reserve reserve) {
+  const double fs = fig.font_size;
+  const Axes& ax = fig.panels[k];
+  PanelGeom g;
+  g.cell_x = cell.x;
+  g.cell_y = cell.y;
+  g.cell_w = cell.w;
+  g.cell_h = cell.h;
+  double mt = 4.0, mb = 4.0 + reserve.bottom, ml = 4.0, mr = 6.0 + reserve.right;
+  if (!ax.title.empty()) {
+    const TextLayout t = measure(cr, ax.title, fs * 1.1, fig);
+    mt += t.ascent + t.descent + 3.0;
+  }
+  if (!ax.scene) {
+    const Bounds b = data_bounds(ax);
+    g.x = ax.xlim ? *ax.xlim : auto_range(b.x0, b.x1);
+    g.y = ax.ylim ? *ax.ylim : auto_range(b.y0, b.y1);
+    if (!(g.x.hi > g.x.lo) || !(g.y.hi > g.y.lo))
+      throw std::invalid_argument(fmt::format("figure panel {}: expected limits lo < hi, got x [{}, {}], y [{}, {}]",
+                                              k, g.x.lo, g.x.hi, g.y.lo, g.y.hi));
+    if (ax.frame) {
+      // Margins from the widest tick labels of the y axis (before any aspect change; the
+      // equal-aspect widening keeps the tick step or halves it, the labels stay similar).
+      double wmax = 0.0;
+      const auto yt = ticks(g.y);
+      const int yd = yt.size() >= 2 ? tick_decimals(yt[1] - yt[0]) : 0;
+      for (double v : yt) wmax = std::max(wmax, measure(cr, tick_label(v, yd), fs, fig).width);
+      ml += kTickLen + 2.5 + wmax + fs * 0.3;
+      if (!ax.ylabel.empty()) {
+        const TextLayout t = measure(cr, ax.ylabel, fs * 1.05, fig);
+        ml += t.ascent + t.descent + 3.0;
+      }
+      mb += kTickLen + 2.5 + fs * (kCapH + 0.3);
+      if (!ax.xlabel.empty()) {
+        const TextLayout t = measure(cr, ax.xlabel, fs * 1.05, fig);
+        mb += t.ascent + t.descent + 3.0;
+      }
+      const auto xt = ticks(g.x);
+      if (!xt.empty()) {
+        const int xd = xt.size() >= 2 ? tick_decimals(xt[1] - xt[0]) : 0;
+        const double wl = measure(cr, tick_label(xt.back(), xd), fs, fig).width;
+        mr = std::max(mr, 0.5 * wl + 2.0);
+      }
+      mt = std::max(mt, 0.5 * fs + 2.0);
+    }
+  }
+  if (ax.scene && !ax.scene->zlabel.empty()) {
+    // The vertical axis's tick labels and title sit left of the scene's leftmost edge, which
+    // the projection may put at the panel's left side: keep room for them in the cell.
+    ml += measure(cr, ax.scene->zlabel, fs, fig).width + measure(cr, "-00", fs * 0.9, fig).width + 10.0;
+  }
+  ml = std::max(ml, reserve.min_left);
+  g.ax = g.cell_x + ml;
+  g.ay = g.cell_y + mt;
+  g.aw = std::max(1.0, cell.w - ml - mr);
+  g.ah = std::max(1.0, cell.h - mt - mb);
+  if (!ax.scene && ax.equal_aspect) {
+    const double sx = g.aw / (g.x.hi - g.x.lo);
+    const double sy = g.ah / (g.y.hi - g.y.lo);
+    if (sx > sy) {
+      const double half = 0.5 * g.aw / sy, c = 0.5 * (g.x.lo + g.x.hi);
+      g.x = Range{c - half, c + half};
+    } else {
+      const double half = 0.5 * g.ah / sx, c = 0.5 * (g.y.lo + g.y.hi);
+      g.y = Range{c - half, c + half};
+    }
+  }
+  if (!ax.scene) {
+    g.xticks = ticks(g.x);
+    g.yticks = ticks(g.y);
+    g.xdec = g.xticks.size() >= 2 ? tick_decimals(g.xticks[1] - g.xticks[0]) : 0;
+    g.ydec = g.yticks.size() >= 2 ? tick_decimals(g.yticks[1] - g.yticks[0]) : 0;
+  }
+  return g;
+}
+
+constexpr double kLegendMargin = 5.0;  // points between a legend and the plot area's frame
+
+// Where a panel's legend goes, decided on the panel laid out without reserves.
+struct LegendPlan {
+  enum Kind { Hidden, Inside, Right, Below } kind = Hidden;
+  int spot = 0;     // Inside: index into inside_spot's eight places
+  int columns = 1;  // Below: entries per row
+  Rect size;        // the legend's extent
+};
+
+// The eight places inside the plot area: the corners, then the edges' middles.
+Rect inside_spot(const PanelGeom& p, const Rect& size, int spot) {
+  const double m = kLegendMargin;
+  const double left = p.ax + m, right = p.ax + p.aw - m - size.w;
+  const double top = p.ay + m, bottom = p.ay + p.ah - m - size.h;
+  const double mid_x = p.ax + 0.5 * (p.aw - size.w), mid_y = p.ay + 0.5 * (p.ah - size.h);
+  const double xs[8] = {right, left, left, right, mid_x, mid_x, left, right};
+  const double ys[8] = {top, top, bottom, bottom, top, bottom, mid_y, mid_y};
+  return Rect{xs[spot], ys[spot], size.w, size.h};
+}
+
+// At the corner asked for; for Best, the inside place that covers no data and no text; else
+// outside the plot area: right of it, or below it in as many columns as fit, whichever keeps
+// 60 % of the plot area's width and height; else the inside place with the least ink.
+LegendPlan plan_legend(cairo_t* cr, const Figure& fig, std::size_t k, const Rect& cell, const PanelGeom& g) {
+  const Axes& ax = fig.panels[k];
+  LegendPlan plan;
+  if (g.legend.empty() || ax.legend == LegendPosition::None || ax.scene) return plan;
+  plan.size = legend_extent(cr, fig, g.legend);
+  plan.kind = LegendPlan::Inside;
+  switch (ax.legend) {
+    case LegendPosition::UpperRight: plan.spot = 0; return plan;
+    case LegendPosition::UpperLeft: plan.spot = 1; return plan;
+    case LegendPosition::LowerLeft: plan.spot = 2; return plan;
+    case LegendPosition::LowerRight: plan.spot = 3; return plan;
+    default: break;
+  }
+  const InkMap ink = ink_map(fig, ax, g);
+  const std::vector<LabelRequest> texts = text_requests(cr, fig, ax, g);
+  double best = std::numeric_limits<double>::infinity();
+  for (int spot = 0; spot < 8; ++spot) {
+    const Rect r = inside_spot(g, plan.size, spot);
+    double cost = ink.ink(r);
+    for (const LabelRequest& t : texts)
+      if (r.overlaps(t.box)) cost += t.box.w * t.box.h;
+    if (cost < best) {
+      best = cost;
+      plan.spot = spot;
+    }
+  }
+  // Anti-aliased edges next to the box leave a few pixels' worth of coverage.
+  const double free_ink = 2.0;
+  if (best <= free_ink && ax.legend == LegendPosition::Best) return plan;
+  const auto keeps_room = [&](const PanelGeom& p) {
+    return ax.legend == LegendPosition::Outside || (p.aw >= 0.6 * g.aw && p.ah >= 0.6 * g.ah);
+  };
+  const PanelGeom right = layout_panel(cr, fig, k, cell, Reserve{plan.size.w + 2.0 * kLegendMargin, 0.0});
+  if (keeps_room(right) && right.aw >= plan.size.w) {
+    plan.kind = LegendPlan::Right;
+    return plan;
+  }
+  int columns = static_cast<int>(g.legend.size());
+  Rect wide = legend_extent(cr, fig, g.legend, columns);
+  while (columns > 1 && wide.w > g.aw) wide = legend_extent(cr, fig, g.legend, --columns);
+  const PanelGeom below = layout_panel(cr, fig, k, cell, Reserve{0.0, wide.h + kLegendMargin});
+  if (keeps_room(below) && wide.w <= cell.w) {
+    plan.kind = LegendPlan::Below;
+    plan.columns = columns;
+    plan.size = wide;
+  }
+  return plan;
+}
+
+}  // namespace
+
+// Panels are laid out twice: the plot areas of a column share their left edge, and the room
+// that a legend outside its plot area needs is kept in every panel of its column (right) or
+// row (below), so that the panels stay aligned.
 std::vector<PanelGeom> layout_figure(cairo_t* cr, const Figure& fig) {
-  std::vector<PanelGeom> out;
   const double fs = fig.font_size;
   const double pad = 4.0;
   double top = pad;
@@ -219,80 +382,45 @@ std::vector<PanelGeom> layout_figure(cairo_t* cr, const Figure& fig) {
   }
   const double cw = (fig.width - 2 * pad) / fig.cols;
   const double ch = (fig.height - top - pad) / fig.rows;
+  const auto cell_of = [&](std::size_t k) {
+    const int row = static_cast<int>(k) / fig.cols, col = static_cast<int>(k) % fig.cols;
+    return Rect{pad + col * cw, top + row * ch, cw, ch};
+  };
+  std::vector<PanelGeom> out;
+  std::vector<LegendPlan> plans;
+  std::vector<double> right(static_cast<std::size_t>(fig.cols), 0.0), below(static_cast<std::size_t>(fig.rows), 0.0);
+  std::vector<double> left(static_cast<std::size_t>(fig.cols), 0.0);
   for (std::size_t k = 0; k < fig.panels.size(); ++k) {
-    const Axes& ax = fig.panels[k];
-    PanelGeom g;
-    const int row = static_cast<int>(k) / fig.cols;
-    const int col = static_cast<int>(k) % fig.cols;
-    g.cell_x = pad + col * cw;
-    g.cell_y = top + row * ch;
-    g.cell_w = cw;
-    g.cell_h = ch;
-    double mt = 4.0, mb = 4.0, ml = 4.0, mr = 6.0;
-    if (!ax.title.empty()) {
-      const TextLayout t = measure(cr, ax.title, fs * 1.1, fig);
-      mt += t.ascent + t.descent + 3.0;
-    }
-    if (!ax.scene) {
-      const Bounds b = data_bounds(ax);
-      g.x = ax.xlim ? *ax.xlim : auto_range(b.x0, b.x1);
-      g.y = ax.ylim ? *ax.ylim : auto_range(b.y0, b.y1);
-      if (!(g.x.hi > g.x.lo) || !(g.y.hi > g.y.lo))
-        throw std::invalid_argument(fmt::format("figure panel {}: expected limits lo < hi, got x [{}, {}], y [{}, {}]",
-                                                k, g.x.lo, g.x.hi, g.y.lo, g.y.hi));
-      if (ax.frame) {
-        // Margins from the widest tick labels of the y axis (before any aspect change; the
-        // equal-aspect widening keeps the tick step or halves it, the labels stay similar).
-        double wmax = 0.0;
-        const auto yt = ticks(g.y);
-        const int yd = yt.size() >= 2 ? tick_decimals(yt[1] - yt[0]) : 0;
-        for (double v : yt) wmax = std::max(wmax, measure(cr, tick_label(v, yd), fs, fig).width);
-        ml += kTickLen + 2.5 + wmax + fs * 0.3;
-        if (!ax.ylabel.empty()) {
-          const TextLayout t = measure(cr, ax.ylabel, fs * 1.05, fig);
-          ml += t.ascent + t.descent + 3.0;
-        }
-        mb += kTickLen + 2.5 + fs * (kCapH + 0.3);
-        if (!ax.xlabel.empty()) {
-          const TextLayout t = measure(cr, ax.xlabel, fs * 1.05, fig);
-          mb += t.ascent + t.descent + 3.0;
-        }
-        const auto xt = ticks(g.x);
-        if (!xt.empty()) {
-          const int xd = xt.size() >= 2 ? tick_decimals(xt[1] - xt[0]) : 0;
-          const double wl = measure(cr, tick_label(xt.back(), xd), fs, fig).width;
-          mr = std::max(mr, 0.5 * wl + 2.0);
-        }
-        mt = std::max(mt, 0.5 * fs + 2.0);
-      }
-    }
-    if (ax.scene && !ax.scene->zlabel.empty()) {
-      // The vertical axis's tick labels and title sit left of the scene's leftmost edge, which
-      // the projection may put at the panel's left side: keep room for them in the cell.
-      ml += measure(cr, ax.scene->zlabel, fs, fig).width + measure(cr, "-00", fs * 0.9, fig).width + 10.0;
-    }
-    g.ax = g.cell_x + ml;
-    g.ay = g.cell_y + mt;
-    g.aw = std::max(1.0, cw - ml - mr);
-    g.ah = std::max(1.0, ch - mt - mb);
-    if (!ax.scene && ax.equal_aspect) {
-      const double sx = g.aw / (g.x.hi - g.x.lo);
-      const double sy = g.ah / (g.y.hi - g.y.lo);
-      if (sx > sy) {
-        const double half = 0.5 * g.aw / sy, c = 0.5 * (g.x.lo + g.x.hi);
-        g.x = Range{c - half, c + half};
-      } else {
-        const double half = 0.5 * g.ah / sx, c = 0.5 * (g.y.lo + g.y.hi);
-        g.y = Range{c - half, c + half};
-      }
-    }
-    if (!ax.scene) {
-      g.xticks = ticks(g.x);
-      g.yticks = ticks(g.y);
-      g.xdec = g.xticks.size() >= 2 ? tick_decimals(g.xticks[1] - g.xticks[0]) : 0;
-      g.ydec = g.yticks.size() >= 2 ? tick_decimals(g.yticks[1] - g.yticks[0]) : 0;
-    }
+    PanelGeom g = layout_panel(cr, fig, k, cell_of(k), Reserve{});
+    g.legend = legend_entries(fig.panels[k]);
+    plans.push_back(plan_legend(cr, fig, k, cell_of(k), g));
+    const LegendPlan& p = plans.back();
+    const auto col = k % static_cast<std::size_t>(fig.cols), row = k / static_cast<std::size_t>(fig.cols);
+    if (p.kind == LegendPlan::Right) right[col] = std::max(right[col], p.size.w + 2.0 * kLegendMargin);
+    if (p.kind == LegendPlan::Below) below[row] = std::max(below[row], p.size.h + kLegendMargin);
+    if (!fig.panels[k].scene) left[col] = std::max(left[col], g.ax - g.cell_x);
     out.push_back(std::move(g));
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto col = k % static_cast<std::size_t>(fig.cols), row = k / static_cast<std::size_t>(fig.cols);
+    const Rect cell = cell_of(k);
+    if (right[col] > 0.0 || below[row] > 0.0 || (!fig.panels[k].scene && out[k].ax - out[k].cell_x < left[col])) {
+      std::vector<LegendEntry> entries = std::move(out[k].legend);
+      out[k] = layout_panel(cr, fig, k, cell, Reserve{right[col], below[row], left[col]});
+      out[k].legend = std::move(entries);
+    }
+    PanelGeom& g = out[k];
+    const LegendPlan& p = plans[k];
+    switch (p.kind) {
+      case LegendPlan::Hidden: break;
+      case LegendPlan::Inside: g.legend_box = inside_spot(g, p.size, p.spot); break;
+      case LegendPlan::Right: g.legend_box = Rect{g.ax + g.aw + kLegendMargin, g.ay, p.size.w, p.size.h}; break;
+      case LegendPlan::Below:
+        g.legend_box = Rect{g.ax + 0.5 * (g.aw - p.size.w), cell.bottom() - p.size.h - 2.0, p.size.w, p.size.h};
+        g.legend_columns = p.columns;
+        break;
+    }
+    if (!fig.panels[k].scene) g.ink = ink_map(fig, fig.panels[k], g);
   }
   return out;
 }

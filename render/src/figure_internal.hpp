@@ -3,10 +3,15 @@
 
 #include <cairo.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <switchyard/render/figure.hpp>
+
+#include "ink_map.hpp"
+#include "label_placement.hpp"
+#include "legend.hpp"
 
 namespace switchyard::render::detail {
 
@@ -16,6 +21,12 @@ struct PanelGeom {
   Range x, y;
   std::vector<double> xticks, yticks;
   int xdec = 0, ydec = 0;
+  std::vector<LegendEntry> legend;
+  std::optional<Rect> legend_box;  ///< where the legend goes (device points), when it is drawn
+  int legend_columns = 1;
+  InkMap ink;                      ///< the items' ink on the plot area (empty: not needed)
+
+  Rect area() const { return Rect{ax, ay, aw, ah}; }
 
   double to_x(double v) const { return ax + (v - x.lo) / (x.hi - x.lo) * aw; }
   double to_y(double v) const { return ay + (y.hi - v) / (y.hi - y.lo) * ah; }
@@ -23,6 +34,13 @@ struct PanelGeom {
 
 /// Lay out all panels; `cr` is used for text measurement only.
 std::vector<PanelGeom> layout_figure(cairo_t* cr, const Figure& fig);
+
+/// Paint the panel's items except texts (clipping is the caller's).
+void paint_items(cairo_t* cr, const Figure& fig, const Axes& ax, const PanelGeom& g);
+/// The ink that paint_items leaves on the plot area.
+InkMap ink_map(const Figure& fig, const Axes& ax, const PanelGeom& g);
+/// The panel's texts where their authors put them, in item order.
+std::vector<LabelRequest> text_requests(cairo_t* cr, const Figure& fig, const Axes& ax, const PanelGeom& g);
 
 /// Draw the whole figure in points (the caller scales for raster output). `px_per_pt` is the
 /// raster resolution used for 3-D scenes.

@@ -613,13 +613,10 @@ void draw_scene_panel(cairo_t* cr, const Scene3D& sc, const Camera& cam, double 
     }
   }
   const std::array<const std::string*, 3> titles{&sc.xlabel, &sc.ylabel, &sc.zlabel};
-  struct Rect {
-    double x, y, w, h;
-  };
   std::vector<Rect> taken;
   const auto overlaps = [&](const Rect& b) {
     for (const Rect& o : taken)
-      if (b.x < o.x + o.w && o.x < b.x + b.w && b.y < o.y + o.h && o.y < b.y + b.h) return true;
+      if (b.overlaps(o)) return true;
     return false;
   };
   cairo_set_source_rgb(cr, 0, 0, 0);

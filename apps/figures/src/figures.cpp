@@ -210,7 +210,6 @@ r::Figure figure1(const PaperData& d) {
   ax.equal_aspect = true;
   ax.xlim = r::Range{-6, 6};
   ax.ylim = r::Range{-5, 5};
-  ax.legend = r::LegendPosition::LowerRight;
   draw_projected(ax, project_product(initial_set(cruise.mode, d.r2), {PX, VX}), s_style(2, "S_j = S_2(r_2)"));
   draw_projected(ax, project_product(initial_set(hover.mode, d.r1), {PX, VX}), s_style(1, "S_i = S_1(r_1)"));
   bool first = true;
@@ -252,7 +251,6 @@ r::Figure figure3(const PaperData& d) {
   ax.equal_aspect = true;
   ax.xlim = r::Range{-5, 9};
   ax.ylim = r::Range{-5, 5};
-  ax.legend = r::LegendPosition::UpperRight;  // the lower right holds S_3
   draw_projected(ax, project_product(initial_set(d.modes[0].mode, d.r1), {VX, VZ}), s_style(1, "S_1(r_1)"));
   draw_projected(ax, project_product(initial_set(d.modes[1].mode, d.r2), {VX, VZ}), s_style(2, "S_2(r_2)"));
   draw_projected(ax, project_product(initial_set(d.modes[2].mode, d.r3), {VX, VZ}), s_style(3, "S_3(r_3)"));
@@ -323,7 +321,6 @@ r::Figure figure4(const PaperData& d) {
     ax.grid = true;
     ax.xlim = r::Range{-6, 6};
     ax.ylim = r::Range{-6, 6};
-    ax.legend = r::LegendPosition::LowerRight;
     std::vector<Projected> proj;
     for (int k = 0; k < 4; ++k) proj.push_back(project_product(initial_set(d.modes[static_cast<std::size_t>(k)].mode, refs[k]), {p, v}));
     // Projections that coincide (S_3 and S_4 on the p_x plane) are drawn once, labelled with both.
@@ -364,7 +361,6 @@ r::Figure figure5a(const PaperData& d) {
   ax.equal_aspect = true;
   ax.xlim = r::Range{-6, 6};
   ax.ylim = r::Range{-5, 5};
-  ax.legend = r::LegendPosition::LowerRight;
   draw_projected(ax, project_product(initial_set(cruise.mode, d.r2), {PX, VX}), s_style(2, "S_2(r_2)"));
   draw_projected(ax, project_product(initial_set(hover.mode, d.r1), {PX, VX}), s_style(1, "S_1(r_1)"));
   const auto ks = samples_until(hover.tube, t_star, 6);
@@ -393,7 +389,6 @@ r::Figure figure5a(const PaperData& d) {
   const auto band = tube_band(hover.mode, hover.tube, d.r1, VX, t_end);
   const r::Range yr = band_range(band, -5, 5);
   bx.ylim = yr;
-  bx.legend = r::LegendPosition::UpperRight;
   const Box s2 = std::get<Box>(project_product(initial_set(cruise.mode, d.r2), {PX, VX}));
   r::draw_box(bx, Vector2d(-kInf, s2.lower()(1)), Vector2d(kInf, s2.upper()(1)), s_style(2, "S_2(r_2)"));
   r::fill_polygon(bx, band, tube_style("tube of q_1", 0.3));
@@ -423,7 +418,6 @@ r::Figure figure5b(const PaperData& d) {
   ax.grid = true;
   ax.xlim = r::Range{-6, 6};
   ax.ylim = r::Range{-5, 6};
-  ax.legend = r::LegendPosition::LowerRight;
   r::draw_set(ax, s2x, s_style(2, "S_2(r_2)"));
   r::draw_set(ax, s3x, s_style(3, "S_3(r_3)"));
   // The tube's \dot p_x extent at t*, a band over every p_x.
@@ -449,7 +443,6 @@ r::Figure figure5b(const PaperData& d) {
     const auto band = tube_band(cruise.mode, cruise.tube, d.r2, coords[i], t_end);
     const r::Range yr = band_range(band, -5, 6);
     bx.ylim = yr;
-    bx.legend = i == 0 ? r::LegendPosition::LowerRight : r::LegendPosition::UpperRight;
     r::draw_box(bx, Vector2d(-kInf, s2[i]->lower()(1)), Vector2d(kInf, s2[i]->upper()(1)), s_style(2, "S_2(r_2)"));
     r::draw_box(bx, Vector2d(-kInf, s3[i]->lower()(1)), Vector2d(kInf, s3[i]->upper()(1)), s_style(3, "S_3(r_3)"));
     r::fill_polygon(bx, band, tube_style("tube of q_2", 0.3));

@@ -54,6 +54,9 @@ struct ArrowItem {
   double head = 6.0;
 };
 /// A text (markup, see text.hpp) at a data point, shifted by `offset` points (x right, y up).
+/// Texts are drawn above the other items; one that would overlap an earlier text or the legend
+/// moves to the nearest free spot with the least data beneath, joined to its point by a thin
+/// leader line when it moved away from it.
 struct TextItem {
   Eigen::Vector2d at = Eigen::Vector2d::Zero();
   std::string text;
@@ -66,7 +69,10 @@ struct TextItem {
 
 using Item = std::variant<PolygonItem, EllipseItem, BoxItem, CurveItem, ArrowItem, TextItem>;
 
-enum class LegendPosition { None, Best, UpperRight, UpperLeft, LowerLeft, LowerRight };
+/// Best: inside the plot area where the legend covers no data and no text; if there is no such
+/// spot, right of the plot area (the panel's plot area narrows to make room). Outside: always
+/// right of the plot area. The corners: there, whatever lies beneath.
+enum class LegendPosition { None, Best, UpperRight, UpperLeft, LowerLeft, LowerRight, Outside };
 
 /// One panel. Limits left empty are chosen from the data and widened to round tick values.
 struct Axes {
