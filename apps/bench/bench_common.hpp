@@ -57,4 +57,5 @@ class State;
 namespace switchyard::bench {
 void report_flops(benchmark::State& state, double flops_per_iteration);
 int run_zonotope_loop();
+int run_box_coverage();  // bench_box_coverage.cpp (needs the graph module)
 }  // namespace switchyard::bench

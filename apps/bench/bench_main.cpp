@@ -1,4 +1,4 @@
-// switchyard_bench [--case=zonotope-loop] [--malloc-default] [Google Benchmark flags]
+// switchyard_bench [--case=zonotope-loop|box-coverage] [--malloc-default] [Google Benchmark flags]
 // Without --case: prints the measured peak, runs the registered benchmarks, then the named
 // case zonotope-loop. With --case=NAME: runs only that named case.
 //
@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
               p.baseline_gflops, p.fma_gflops, p.avx512_gflops);
   if (!named.empty()) {
     if (named == "zonotope-loop") return switchyard::bench::run_zonotope_loop();
-    std::fprintf(stderr, "unknown case '%s' (known: zonotope-loop)\n", named.c_str());
+    if (named == "box-coverage") return switchyard::bench::run_box_coverage();
+    std::fprintf(stderr, "unknown case '%s' (known: zonotope-loop, box-coverage)\n", named.c_str());
     return 2;
   }
   int n = static_cast<int>(args.size());

@@ -48,7 +48,8 @@ struct SweepResult {
   std::vector<float> entry_lower, entry_upper;
   double seconds = 0.0;
   double tests_per_second() const { return seconds > 0 ? static_cast<double>(total) / seconds : 0.0; }
-  /// The reference pair of point `index`.
+  /// The reference pair of point `index`. Precondition: r_from and r_to are already sized
+  /// to the two modes' reference dimensions (their sizes say where the from axes end).
   void point(std::size_t index, Eigen::VectorXd& r_from, Eigen::VectorXd& r_to) const;
 };
 
