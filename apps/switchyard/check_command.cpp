@@ -5,6 +5,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <switchyard/reach/invariance.hpp>
+
 #include "cli.hpp"
 
 namespace switchyard::cli {
@@ -27,12 +29,15 @@ int run_check(const CheckArgs& a) {
   // The tubes are what `graph` computes first: a library that check accepts is one whose
   // tubes exist. Any failure here is a bug of the loader's limits, reported with the mode.
   std::vector<std::string> failures(lib.modes.size());
+  std::vector<sr::InvarianceResult> invariance(lib.modes.size());
   Progress progress(fmt::format("computing {} tubes", lib.modes.size()));
   std::atomic<std::size_t> done{0};
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(std::size_t{0}, lib.modes.size(), [&](std::size_t q) {
     try {
-      (void)sr::mode_tube(lib.modes[q], o.tube);
+      const sr::ModeTube tube = sr::mode_tube(lib.modes[q], o.tube);
+      const sr::TubeOptions longer = sr::invariance_tube_options(lib.modes[q], o.tube);
+      invariance[q] = sr::prove_invariance(lib.modes[q], longer.horizon > o.tube.horizon ? sr::mode_tube(lib.modes[q], longer) : tube);
     } catch (const std::exception& e) {
       failures[q] = e.what();
     }
@@ -44,6 +49,19 @@ int run_check(const CheckArgs& a) {
   }
   out("tubes: {} computed in {:.3f} s (step {:.6g} s, horizon {:.6g} s, max_order {})\n", lib.modes.size(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), o.tube.step, o.tube.horizon, o.tube.max_order);
+  // Assumption 1 (every trajectory from S_i(r) stays in X_i for all t >= 0), per mode.
+  std::size_t unproven = 0;
+  for (std::size_t q = 0; q < lib.modes.size(); ++q) {
+    const sr::InvarianceResult& r = invariance[q];
+    unproven += r.verdict == sr::InvarianceVerdict::Unknown;
+    const std::string where = r.references ? fmt::format(" for r in [{:.6g}] .. [{:.6g}]", fmt::join(r.references->lower(), ", "),
+                                                         fmt::join(r.references->upper(), ", "))
+                                           : std::string();
+    out("assumption 1: {}: {}{}: {}\n", lib.modes[q].name, sr::to_string(r.verdict), where, r.reason);
+  }
+  if (unproven > 0)
+    out("assumption 1: not proven for {} of {} modes (the paper assumes it; switchyard does not yet restrict the graph to the proven references)\n",
+        unproven, lib.modes.size());
   return kOk;
 }
 

@@ -4,6 +4,7 @@
 
 #include <switchyard/reach/expm.hpp>
 #include <switchyard/reach/hurwitz.hpp>
+#include <switchyard/reach/invariance.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/pair_analysis.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
