@@ -59,10 +59,30 @@ endif()
 if(SWITCHYARD_BUILD_APPS)
   add_subdirectory(apps)
 endif()
+# The Python module (python/, docs/python.md): built when pybind11 and numpy are found for the
+# interpreter CMake finds (run.sh passes Debian's: -DPython3_EXECUTABLE=/usr/bin/python3).
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+# Not with the sanitizers: an instrumented extension needs the sanitizer runtime preloaded into Python.
+if(Python3_Interpreter_FOUND AND Python3_Development.Module_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND
+   AND NOT SWITCHYARD_SANITIZE)
+  set(SWITCHYARD_PYTHON_DEFAULT ON)
+else()
+  set(SWITCHYARD_PYTHON_DEFAULT OFF)
+endif()
+option(SWITCHYARD_BUILD_PYTHON "Build the Python module switchyard (pybind11, numpy)" ${SWITCHYARD_PYTHON_DEFAULT})
 if(SWITCHYARD_BUILD_TESTS)
   enable_testing()
   find_package(doctest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(SWITCHYARD_BUILD_PYTHON)
+  if(NOT pybind11_FOUND OR NOT Python3_NumPy_FOUND)
+    message(FATAL_ERROR "SWITCHYARD_BUILD_PYTHON needs pybind11 and numpy for ${Python3_EXECUTABLE} (Debian: pybind11-dev python3-dev python3-numpy)")
+  endif()
+  add_subdirectory(python)
 endif()
 
 # --- install and export: find_package(switchyard CONFIG REQUIRED) ---------------------------

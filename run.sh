@@ -40,8 +40,12 @@ BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
 build() {
+  # The Python module is built for Debian's interpreter (which has python3-numpy and
+  # python3-matplotlib), not whatever python3 comes first on PATH.
+  local python_args=()
+  if [ -x /usr/bin/python3 ]; then python_args=(-DPython3_EXECUTABLE=/usr/bin/python3); fi
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-Release} -DSWITCHYARD_WERROR=ON \
-    -DSWITCHYARD_SANITIZE=${SWITCHYARD_SANITIZE:-OFF} ${EXTRA_CMAKE_ARGS:-} >/dev/null
+    -DSWITCHYARD_SANITIZE=${SWITCHYARD_SANITIZE:-OFF} "${python_args[@]}" ${EXTRA_CMAKE_ARGS:-} >/dev/null
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }
 

@@ -24,7 +24,13 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
 
   auto t0 = clock::now();
   std::vector<reach::ModeTube> tubes(n);
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { tubes[i] = reach::mode_tube(library.modes[i], options.tube); });
+  const auto check_cancel = [&] {
+    if (reach::cancel_requested(options.cancel)) throw reach::Cancelled("build_graph: cancelled");
+  };
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    if (!reach::cancel_requested(options.cancel)) tubes[i] = reach::mode_tube(library.modes[i], options.tube);
+  });
+  check_cancel();
   auto t1 = clock::now();
 
   out.pairs.resize(n * n);
@@ -38,6 +44,7 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   for (auto& c : left) c.store(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n * n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      if (reach::cancel_requested(options.cancel)) return;
       const std::size_t i = k / n, j = k % n;
       out.pairs[k] = reach::analyse_pair(library.modes[i], library.modes[j], tubes[i], pair_options);
       if (left[i].fetch_sub(1) == 1) tubes[i] = reach::ModeTube{};
@@ -45,6 +52,7 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
     const std::size_t now = done.fetch_add(r.size()) + r.size();
     if (options.progress) options.progress(now, n * n);
   });
+  check_cancel();
   auto t2 = clock::now();
 
   out.graph = consistent_graph(library.mode_names(), out.pairs, options.graph);

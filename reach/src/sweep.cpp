@@ -113,6 +113,7 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
   if (sets_fixed) ask.inside = inside_everywhere;
   const auto t0 = std::chrono::steady_clock::now();
   auto body = [&](const tbb::blocked_range<std::size_t>& range) {
+    if (cancel_requested(opt.cancel)) return;
     Eigen::VectorXd ri(mi), rj(mj);
     std::size_t c = 0, nn = 0;
     for (std::size_t idx = range.begin(); idx != range.end(); ++idx) {
@@ -142,6 +143,7 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   finished = true;
   if (progress.joinable()) progress.join();
+  if (cancel_requested(opt.cancel)) throw Cancelled("sweep: cancelled");
   res.consistent = n_c.load();
   res.not_consistent = n_n.load();
   res.unknown = res.total - res.consistent - res.not_consistent;

@@ -2,6 +2,7 @@
 // switchyard::reach: closed-loop error dynamics, sound reach tubes, the consistency test
 // S_i ⊆ Pre_i(S_j) (Definition 3), the sets R^ij, sweeps and simulation. See docs/reach.md.
 
+#include <switchyard/reach/cancelled.hpp>
 #include <switchyard/reach/expm.hpp>
 #include <switchyard/reach/hurwitz.hpp>
 #include <switchyard/reach/mode_tube.hpp>

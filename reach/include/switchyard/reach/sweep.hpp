@@ -3,6 +3,7 @@
 // with a progress bar on a terminal and CSV / JSON writers. The command line that drives it
 // belongs to the graph module; this is the function.
 
+#include <atomic>
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
@@ -12,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include <switchyard/reach/cancelled.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/pair_analysis.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
@@ -34,6 +36,9 @@ struct SweepOptions {
   bool progress = true;
   /// Threads (0: oneTBB's default).
   int threads = 0;
+  /// Checked before each block of points (may be null): once set, sweep throws Cancelled
+  /// (cancelled.hpp) after the running blocks finish.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct SweepResult {

@@ -1,0 +1,14 @@
+#pragma once
+// The parts of the extension module switchyard._switchyard, one file each (python/src/*.cpp);
+// module.cpp calls them in this order (later parts use the types of earlier ones).
+#include <pybind11/pybind11.h>
+
+namespace switchyard::python {
+
+void bind_errors(pybind11::module_& m);    // C++ exceptions -> Python exceptions
+void bind_sets(pybind11::module_& m);      // Box, Zonotope, Ball, HPolytope, ProductSet, operations
+void bind_library(pybind11::module_& m);   // SetpointMode, Library, load_library
+void bind_tube(pybind11::module_& m);      // mode_tube -> ModeTube
+void bind_analyses(pybind11::module_& m);  // build_graph, Graph, plan, sweep, simulate
+
+}  // namespace switchyard::python

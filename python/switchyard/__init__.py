@@ -1,0 +1,63 @@
+"""switchyard: mode switching synthesis for reachability specifications
+(Koo, Pappas, Sastry, HSCC 2001), from Python.
+
+The names follow the C++ API (docs/python.md):
+
+- sets: Box, Zonotope, Ball, HPolytope, ProductSet; minkowski_sum, linear_map, interval_hull,
+  support, reduce_order, project, vertices; contains(outer, inner_or_point) -> ContainmentResult
+  with .verdict (Verdict.Contained / NotContained / Unknown) and .holds().
+- libraries: load_library(path) -> Library (.states, .modes, .mode(name), .save(path));
+  SetpointMode(...) and Library(states, modes) build them from numpy arrays.
+- analyses: build_graph(lib) -> Graph (.transitions, .rejected, .submodes, .links, .to_json);
+  plan(graph, start, target, ...) -> dict; sweep(lib, from_mode, to_mode, grid=N) -> SweepResult;
+  simulate(graph, plan) -> Run (unpacks as times, states).
+- switchyard.plot: matplotlib drawings of sets, tubes, sweeps and plans.
+
+Errors are the C++ ones with the same messages: ValueError (LoadError for a library file, with
+file:line:column), SizeLimitError, OutputError (an OSError).
+"""
+
+from ._switchyard import (  # noqa: F401
+    Ball,
+    Boundary,
+    Box,
+    Cancelled,
+    ContainmentResult,
+    Graph,
+    HPolytope,
+    Library,
+    LoadError,
+    OutputError,
+    ProductSet,
+    Run,
+    SetpointMode,
+    SizeLimitError,
+    SweepResult,
+    Verdict,
+    Zonotope,
+    affine_map,
+    build_graph,
+    contains,
+    halfspaces,
+    interval_hull,
+    linear_map,
+    load_library,
+    load_library_from_string,
+    minkowski_sum,
+    mode_tube,
+    ModeTube,
+    plan,
+    project,
+    reduce_order,
+    simulate,
+    support,
+    support_point,
+    sweep,
+    to_zonotope,
+    translate,
+    vertices,
+)
+
+Mode = SetpointMode
+
+__all__ = [name for name in dir() if not name.startswith("_")]
