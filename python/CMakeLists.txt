@@ -8,12 +8,18 @@ set_target_properties(switchyard_python PROPERTIES OUTPUT_NAME _switchyard
   LIBRARY_OUTPUT_DIRECTORY ${SWITCHYARD_PYTHON_DIR}/switchyard)
 target_link_libraries(switchyard_python PRIVATE switchyard::graph fmt::fmt switchyard_flags)
 
-# The pure-Python files, copied at configure time (configure_file re-runs when one changes).
+# The pure-Python files, copied by the build (target switchyard_python_files, part of `all`).
 file(GLOB SWITCHYARD_PY_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/switchyard
   ${CMAKE_CURRENT_SOURCE_DIR}/switchyard/*.py)
+set(copied)
 foreach(f IN LISTS SWITCHYARD_PY_FILES)
-  configure_file(switchyard/${f} ${SWITCHYARD_PYTHON_DIR}/switchyard/${f} COPYONLY)
+  add_custom_command(OUTPUT ${SWITCHYARD_PYTHON_DIR}/switchyard/${f}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/switchyard/${f} ${SWITCHYARD_PYTHON_DIR}/switchyard/${f}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/switchyard/${f} VERBATIM)
+  list(APPEND copied ${SWITCHYARD_PYTHON_DIR}/switchyard/${f})
 endforeach()
+add_custom_target(switchyard_python_files ALL DEPENDS ${copied})
+add_dependencies(switchyard_python switchyard_python_files)
 
 # Installed into the prefix's Python package folder: Debian's layout (lib/python3/dist-packages
 # under /usr, lib/python3.X/dist-packages under other prefixes) when the interpreter is
