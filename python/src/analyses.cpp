@@ -18,6 +18,11 @@
 #include <fmt/format.h>
 
 #include <switchyard/graph.hpp>
+#include <switchyard/graph/guard_export.hpp>
+#include <switchyard/graph/guard_export_c.hpp>
+#include <switchyard/graph/synth.hpp>
+#include <switchyard/supervisor/guard_file.hpp>
+#include <switchyard/supervisor/supervisor.hpp>
 #include <switchyard/reach/cancelled.hpp>
 #include <switchyard/reach/sweep.hpp>
 #include <switchyard/reach/tube_limits.hpp>
@@ -281,6 +286,13 @@ Sweep sweep(const graph::ModeLibrary& lib, const std::string& from_mode, const s
   return out;
 }
 
+/// The supervisor's guard table of a plan (a dict from plan(), verified by plan_of) or, with
+/// None, of every transition of the graph, as `switchyard export` builds it.
+supervisor::Supervisor guard_supervisor(Graph& g, const py::object& plan_dict) {
+  if (plan_dict.is_none()) return supervisor::Supervisor(graph::guard_table(g.library.modes, g.built.graph));
+  return supervisor::Supervisor(graph::guard_table(g.library.modes, plan_of(g, plan_dict.cast<py::dict>())));
+}
+
 void bind_graph(py::module_& m) {
   py::class_<Graph, std::shared_ptr<Graph>>(m, "Graph",
                                             "The consistent control mode graph of a library (Algorithm 1). The lists hold dicts with the\n"
@@ -311,6 +323,24 @@ void bind_graph(py::module_& m) {
           py::arg("path") = py::none(),
           "The graph JSON of `switchyard graph --json`, byte for byte: written to path (all or nothing), or returned as a string.")
       .def("to_dot", [](const Graph& g) { return graph::graph_dot(g.built.graph); }, "Graphviz DOT, as `switchyard graph --dot`.")
+      .def(
+          "guards",
+          [](Graph& g, const py::object& plan_dict) { return supervisor::format_guard_file(guard_supervisor(g, plan_dict).table()); },
+          py::arg("plan") = py::none(),
+          "The on-line supervisor's guard file (docs/supervisor.md) of a plan (a dict from plan()) or, with None, of every\n"
+          "transition: the NAME.guards of `switchyard export --lang guards`.")
+      .def(
+          "guard_c_code",
+          [](Graph& g, const py::object& plan_dict, const std::string& name) {
+            const supervisor::Supervisor sup = guard_supervisor(g, plan_dict);
+            const graph::CGuardCode code = graph::guard_c_code(sup.table(), name);
+            py::dict d;
+            d["header"] = code.header;
+            d["source"] = code.source;
+            return d;
+          },
+          py::arg("plan") = py::none(), py::arg("name") = "sy_guards",
+          "The guards as C99, {\"header\": NAME.h, \"source\": NAME.c}, as `switchyard export --lang c`.")
       .def("__repr__", [](const Graph& g) {
         return fmt::format("Graph(modes={}, transitions={}, rejected={}, links={})", g.built.graph.mode_count(), g.built.graph.transitions.size(),
                            g.built.graph.rejected.size(), g.built.graph.link_count());
@@ -326,6 +356,8 @@ void bind_graph(py::module_& m) {
       "Algorithm 1 on the library: tubes, every ordered pair, the graph. Runs without the GIL; Ctrl-C stops it\n"
       "(KeyboardInterrupt). progress: True for a bar on sys.stderr, or a callable(done, total). The keyword\n"
       "arguments override the library's [analysis] settings, as the command line's flags do.");
+  m.def("synthetic_library", &graph::synthetic_library, py::arg("modes"), py::arg("seed") = 1,
+        "A synthetic flight-guidance-like library of `modes` modes (`switchyard synth`).");
   m.def("plan", &plan, py::arg("graph"), py::arg("start"), py::arg("target"), py::arg("cost") = "switches",
         py::arg("start_ref") = py::none(), py::arg("target_ref") = py::none(),
         "A mode sequence from start to target: the dict of `switchyard plan --json` (found, sequence, references, switches, ...).");

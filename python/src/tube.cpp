@@ -4,8 +4,6 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <limits>
 #include <optional>
 #include <vector>
 
@@ -13,6 +11,7 @@
 
 #include <switchyard/graph/library.hpp>
 #include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/tube_at_reference.hpp>
 
 #include "bindings.hpp"
 
@@ -21,32 +20,6 @@ namespace py = pybind11;
 namespace switchyard::python {
 
 namespace {
-
-/// z ⊕ {M d} for the interval matrix M = mid ± rad and d = r − r0: the centre moves by mid d,
-/// and the radius rad |d| becomes axis generators rounded up (the same enclosure as the paper
-/// figures' tube_state_set, apps/figures/src/paper_data.cpp).
-Zonotope add_map(const Zonotope& z, const reach::MatrixEnclosure& M, const Eigen::VectorXd& d) {
-  const Eigen::VectorXd c = z.center() + M.mid * d;
-  const Eigen::VectorXd rad = M.rad * d.cwiseAbs();
-  std::vector<Eigen::Index> nz;
-  for (Eigen::Index i = 0; i < rad.size(); ++i) {
-    if (rad(i) > 0.0) nz.push_back(i);
-  }
-  Eigen::MatrixXd G(z.dim(), z.num_generators() + static_cast<Eigen::Index>(nz.size()));
-  G.leftCols(z.num_generators()) = z.generators();
-  Eigen::Index col = z.num_generators();
-  for (Eigen::Index i : nz) {
-    G.col(col).setZero();
-    G(i, col) = std::nextafter(rad(i), std::numeric_limits<double>::infinity());
-    ++col;
-  }
-  return Zonotope(c, G);
-}
-
-Eigen::VectorXd offset_of(const reach::ModeTube& t, const Eigen::VectorXd& r) {
-  if (r.size() != t.m) throw std::invalid_argument(fmt::format("tube: expected a reference of {} components, found {}", t.m, r.size()));
-  return r - t.reference_origin;
-}
 
 std::size_t checked_sample(const reach::ModeTube& t, long k, std::size_t size) {
   if (k < 0 || static_cast<std::size_t>(k) >= size) throw py::index_error(fmt::format("tube: index {} outside [0, {})", k, size));
@@ -70,15 +43,13 @@ void bind_tube(py::module_& m) {
       .def(
           "state_set",
           [](const reach::ModeTube& t, long k, const Eigen::VectorXd& r) {
-            const std::size_t s = checked_sample(t, k, t.size());
-            return add_map(t.point_set(s), t.point_map(s), offset_of(t, r));
+            return reach::state_set_at(t, checked_sample(t, k, t.size()), r);
           },
           py::arg("k"), py::arg("r"))
       .def(
           "segment_set",
           [](const reach::ModeTube& t, long k, const Eigen::VectorXd& r) {
-            const std::size_t s = checked_sample(t, k, t.size() - 1);
-            return add_map(t.segment_set(s), t.segment_map(s), offset_of(t, r));
+            return reach::segment_set_at(t, checked_sample(t, k, t.size() - 1), r);
           },
           py::arg("k"), py::arg("r"));
   m.def(

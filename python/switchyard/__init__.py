@@ -53,6 +53,7 @@ from ._switchyard import (  # noqa: F401
     support,
     support_point,
     sweep,
+    synthetic_library,
     to_zonotope,
     translate,
     vertices,

@@ -184,3 +184,24 @@ def test_analysis_errors_keep_the_cpp_messages(three, heli):
         sy.sweep(lib, "cruise", "fast", grid=0)
     with pytest.raises(sy.OutputError):
         g.to_json("/nonexistent-folder/graph.json")
+
+
+def test_guards_and_c_code_equal_switchyard_export(heli, cli, out_dir):
+    _, g = heli
+    cli("export", HELICOPTER, "--graph", "--lang", "c", "-o", out_dir / "export-graph", "--name", "g")
+    assert g.guards() == (out_dir / "export-graph" / "g.guards").read_text()
+    code = g.guard_c_code(name="g")
+    assert code["header"] == (out_dir / "export-graph" / "g.h").read_text()
+    assert code["source"] == (out_dir / "export-graph" / "g.c").read_text()
+    p = sy.plan(g, "hover", "ascend")
+    with open(out_dir / "plan-for-export.json", "w") as f:
+        json.dump(p, f)
+    cli("plan", HELICOPTER, "--from", "hover", "--to", "ascend", "--json", out_dir / "plan-for-export.json")
+    cli("export", HELICOPTER, "--plan", out_dir / "plan-for-export.json", "--lang", "guards", "-o", out_dir / "export-plan",
+        "--name", "p")
+    assert g.guards(p) == (out_dir / "export-plan" / "p.guards").read_text()
+
+
+def test_synthetic_library_equals_switchyard_synth(cli, out_dir):
+    cli("synth", "--modes", 12, "--seed", 5, "--no-density", "-o", out_dir / "synth12.toml")
+    assert sy.synthetic_library(12, 5).to_toml() == (out_dir / "synth12.toml").read_text()

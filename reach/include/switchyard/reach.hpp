@@ -10,4 +10,5 @@
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/reach/simulate.hpp>
 #include <switchyard/reach/sweep.hpp>
+#include <switchyard/reach/tube_at_reference.hpp>
 #include <switchyard/reach/tube_limits.hpp>
