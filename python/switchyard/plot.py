@@ -423,7 +423,7 @@ def plot_plan(ax, lib, plan, run=None, dims=(0, 1), sets=True):
         stages = np.asarray(run.stage_of_sample)
         for s, name in enumerate(run.modes):
             sel = np.flatnonzero(stages == s)
-            if len(sel) == 0:
+            if len(sel) < 2:  # a stage that switched at once (x0 already in the next set) draws no line
                 continue
             if s > 0:  # join the stages at the switch
                 sel = np.concatenate([[sel[0] - 1], sel])

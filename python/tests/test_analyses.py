@@ -205,3 +205,16 @@ def test_guards_and_c_code_equal_switchyard_export(heli, cli, out_dir):
 def test_synthetic_library_equals_switchyard_synth(cli, out_dir):
     cli("synth", "--modes", 12, "--seed", 5, "--no-density", "-o", out_dir / "synth12.toml")
     assert sy.synthetic_library(12, 5).to_toml() == (out_dir / "synth12.toml").read_text()
+
+
+def test_ctrl_c_interrupts_a_sweep(three):
+    lib, _ = three
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sy.sweep(lib, "cruise", "fast", grid=1000)  # 10^6 reference pairs
+    finally:
+        timer.cancel()
+    assert time.monotonic() - t0 < 20

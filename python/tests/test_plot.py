@@ -169,7 +169,9 @@ def test_sweep_cells_and_plan_artists(out_dir):
     drawn = syp.plot_plan(a2, lib, p, run)
     assert len(drawn["sets"]) == 3
     stages = np.asarray(run.stage_of_sample)
-    for line, (s_idx, name) in zip(drawn["lines"], [(k, m) for k, m in enumerate(run.modes) if np.any(stages == k)]):
+    drawn_stages = [k for k in range(len(run.modes)) if np.sum(stages == k) >= 2]
+    assert len(drawn["lines"]) == len(drawn_stages) >= 2
+    for line, s_idx in zip(drawn["lines"], drawn_stages):
         xy = line.get_xydata()
         sel = np.flatnonzero(stages == s_idx)
         np.testing.assert_array_equal(xy[-len(sel):], run.states[sel][:, [0, 1]])
