@@ -207,14 +207,16 @@ def test_synthetic_library_equals_switchyard_synth(cli, out_dir):
     assert sy.synthetic_library(12, 5).to_toml() == (out_dir / "synth12.toml").read_text()
 
 
-def test_ctrl_c_interrupts_a_sweep(three):
-    lib, _ = three
+def test_ctrl_c_interrupts_a_sweep(source_dir):
+    # 31^4 = 923,521 reference pairs of the helicopter at about a millisecond each: minutes of
+    # work, so the interrupt lands during the sweep however fast the machine is.
+    lib = sy.load_library(str(source_dir / "apps" / "helicopter" / "helicopter.toml"))
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     t0 = time.monotonic()
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            sy.sweep(lib, "cruise", "fast", grid=1000)  # 10^6 reference pairs
+            sy.sweep(lib, "hover", "cruise", grid=31)
     finally:
         timer.cancel()
     assert time.monotonic() - t0 < 20
