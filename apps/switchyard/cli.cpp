@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include <switchyard/graph/store_codec.hpp>
 #include <switchyard/reach/tube_limits.hpp>
 
 namespace switchyard::cli {
@@ -114,6 +115,41 @@ sg::BuiltGraph build(const sg::ModeLibrary& lib, const sg::BuildOptions& options
   return g;
 }
 
+sg::ResultStore open_store(const std::string& path, const std::vector<std::string>& inputs, const Outputs& outputs, bool rebuild) {
+  if (path.empty()) throw ExitWith{kUsage, "--store: an empty path"};
+  std::error_code ec;
+  for (const std::string& in : inputs) {
+    if (fs::weakly_canonical(in, ec) == fs::weakly_canonical(path, ec))
+      throw ExitWith{kUsage, fmt::format("--store {} is the input {}", path, in)};
+  }
+  if (path == "-" || outputs.writes(path)) throw ExitWith{kUsage, fmt::format("--store {} is also an output", path)};
+  try {
+    sg::ResultStore::Options o;
+    o.rebuild = rebuild;
+    return sg::ResultStore(path, o);
+  } catch (const sg::StoreError& e) {
+    throw ExitWith{kBadStore, e.what()};
+  }
+}
+
+sg::StoredBuild build_with_store(const sg::ModeLibrary& lib, const sg::BuildOptions& options, sg::ResultStore& store,
+                                 const std::string& library_path) {
+  sg::BuildOptions o = options;
+  Progress progress("analysing the pairs the store lacks");
+  o.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
+  std::error_code ec;
+  const fs::path label = fs::weakly_canonical(library_path, ec);
+  try {
+    sg::StoredBuild b = sg::build_graph_with_store(lib, o, store, ec ? library_path : label.string());
+    progress.finish();
+    return b;
+  } catch (const sg::StoreError& e) {
+    throw ExitWith{kBadStore, e.what()};
+  } catch (const sg::StoreFormatError& e) {
+    throw ExitWith{kBadStore, fmt::format("store {}: {} (--rebuild-store replaces it)", store.path().string(), e.what())};
+  }
+}
+
 std::uint32_t mode_index(const sg::ModeLibrary& lib, const std::string& name, const char* flag) {
   try {
     return static_cast<std::uint32_t>(lib.index_of(name));
@@ -143,6 +179,13 @@ sg::OutputFile* Outputs::add(std::string_view flag, const std::optional<std::str
     throw ExitWith{e.refused() ? kUsage : kInternal, fmt::format("{}: {}", flag, e.what())};
   }
   return files_.back().second.get();
+}
+
+bool Outputs::writes(const fs::path& path) const {
+  std::error_code ec;
+  for (const auto& f : files_)
+    if (f.second->path() != "-" && fs::weakly_canonical(f.second->path(), ec) == fs::weakly_canonical(path, ec)) return true;
+  return false;
 }
 
 bool Outputs::any_stdout() const {

@@ -4,7 +4,8 @@
 //
 // Exit codes: 0 success; 1 internal or I/O error; 2 usage error (a flag's value, a refused
 // output path); 3 invalid mode library; 4 no plan exists; 5 a given reference was rejected;
-// 6 a simulated run failed (missed a switch or violated a constraint).
+// 6 a simulated run failed (missed a switch or violated a constraint); 7 the result store is
+// unusable (not a switchyard store, another format version, or corrupt).
 
 #include <cstdio>
 #include <filesystem>
@@ -23,10 +24,12 @@
 
 #include <switchyard/graph.hpp>
 #include <switchyard/graph/output_file.hpp>
+#include <switchyard/graph/result_store.hpp>
+#include <switchyard/graph/stored_build.hpp>
 
 namespace switchyard::cli {
 
-enum Exit : int { kOk = 0, kInternal = 1, kUsage = 2, kBadLibrary = 3, kNoPlan = 4, kBadReference = 5, kRunFailed = 6 };
+enum Exit : int { kOk = 0, kInternal = 1, kUsage = 2, kBadLibrary = 3, kNoPlan = 4, kBadReference = 5, kRunFailed = 6, kBadStore = 7 };
 
 /// Thrown by a command to end with this exit code and message (printed as "switchyard: ...").
 struct ExitWith {
@@ -81,6 +84,16 @@ graph::ModeLibrary load(const std::string& path);
 /// Builds the graph with a progress bar.
 graph::BuiltGraph build(const graph::ModeLibrary& lib, const graph::BuildOptions& options);
 
+class Outputs;
+
+/// Opens the result store of --store FILE (created when missing); an unusable store ends with
+/// kBadStore, a path that is an input or an output of the command with kUsage.
+graph::ResultStore open_store(const std::string& path, const std::vector<std::string>& inputs, const Outputs& outputs,
+                              bool rebuild);
+/// Builds the graph through the store with a progress bar; store errors end with kBadStore.
+graph::StoredBuild build_with_store(const graph::ModeLibrary& lib, const graph::BuildOptions& options, graph::ResultStore& store,
+                                    const std::string& library_path);
+
 /// The index of the mode named by a flag; an unknown name ends with kUsage.
 std::uint32_t mode_index(const graph::ModeLibrary& lib, const std::string& name, const char* flag);
 /// A reference or state vector given on the command line (empty: none).
@@ -103,6 +116,8 @@ class Outputs {
   /// Finishes every output, then renames each over its target. I/O errors end with kInternal
   /// and the operating system's reason.
   void commit();
+  /// Whether `path` names one of the outputs.
+  bool writes(const std::filesystem::path& path) const;
 
  private:
   std::vector<std::filesystem::path> inputs_;
@@ -123,5 +138,6 @@ Command add_synth_command(CLI::App& app);
 Command add_check_command(CLI::App& app);
 Command add_paper_command(CLI::App& app);
 Command add_export_command(CLI::App& app);
+Command add_store_command(CLI::App& app);
 
 }  // namespace switchyard::cli

@@ -38,6 +38,8 @@ struct GraphArgs {
   std::optional<std::string> json, dot;
   bool verbose = false;
   AnalysisFlags analysis;
+  std::optional<std::string> store;
+  bool rebuild_store = false;
 };
 
 int run_graph(const GraphArgs& a) {
@@ -46,8 +48,19 @@ int run_graph(const GraphArgs& a) {
   sg::OutputFile* dot = outputs.add("--dot", a.dot);
   const Out out{outputs.any_stdout()};
   const sg::ModeLibrary lib = load(a.library);
-  const sg::BuiltGraph b = build(lib, a.analysis.options(lib));
-  print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
+  const sg::BuildOptions options = a.analysis.options(lib);
+  sg::BuiltGraph b;
+  if (a.store) {
+    sg::ResultStore store = open_store(*a.store, {a.library}, outputs, a.rebuild_store);
+    sg::StoredBuild sb = build_with_store(lib, options, store, a.library);
+    b = std::move(sb.built);
+    print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
+    out("store {}: computed {} tubes and {} pairs, read {} tubes and {} pairs\n", *a.store, sb.stats.tubes_computed,
+        sb.stats.pairs_computed, sb.stats.tubes_read, sb.stats.pairs_read);
+  } else {
+    b = build(lib, options);
+    print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
+  }
   // Streamed: the JSON of a large graph is gigabytes.
   if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
   Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
@@ -65,6 +78,10 @@ Command add_graph_command(CLI::App& app) {
   cmd->add_option("--dot", a->dot, "write the graph as Graphviz DOT to FILE ('-': stdout)");
   cmd->add_flag("-v,--verbose", a->verbose, "list every transition and every rejected pair with its reason (default when N <= 20)");
   a->analysis.add(cmd);
+  cmd->add_option("--store", a->store,
+                  "keep every tube and pair analysis in this SQLite file and compute only what it lacks (docs/graph.md)");
+  cmd->add_flag("--rebuild-store", a->rebuild_store, "start --store FILE afresh (deleting what it holds, e.g. a corrupt file)")
+      ->needs("--store");
   return {cmd, [a] { return run_graph(*a); }};
 }
 

@@ -22,10 +22,10 @@ int run(int argc, char** argv) {
   app.option_defaults()->always_capture_default();
   app.footer(
       "Exit codes: 0 success, 1 internal or I/O error, 2 usage error, 3 invalid mode library, 4 no plan exists,\n"
-      "5 a given reference was rejected, 6 a simulated run failed. Output FILE '-' means standard output.");
+      "5 a given reference was rejected, 6 a simulated run failed, 7 unusable result store. Output FILE '-' means standard output.");
   const std::vector<sc::Command> commands{sc::add_graph_command(app), sc::add_plan_command(app),  sc::add_sweep_command(app),
                                           sc::add_simulate_command(app), sc::add_synth_command(app), sc::add_check_command(app),
-                                          sc::add_paper_command(app), sc::add_export_command(app)};
+                                          sc::add_paper_command(app), sc::add_export_command(app), sc::add_store_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

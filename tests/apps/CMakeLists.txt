@@ -76,3 +76,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli_hostile_long COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli.py ${SY} ${EX} ${OUT}/hostile-long)
   set_tests_properties(cli_hostile_long PROPERTIES LABELS "long;cli" TIMEOUT 1800)
 endif()
+
+# --- the result store (graph --store, docs/graph.md): byte-identical JSON, incremental counts,
+# kill -9 mid-build, corrupt and foreign files, concurrent runs --------------------------------
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_store_incremental COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/apps/bench/store_bench.py ${SY}
+    ${OUT}/store-incremental --modes 12)
+  set_tests_properties(cli_store_incremental PROPERTIES LABELS "unit;cli" TIMEOUT 300)
+endif()
