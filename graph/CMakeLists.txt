@@ -5,11 +5,12 @@ switchyard_module(graph SOURCES ${GRAPH_SOURCES}
   PRIVATE_DEPS TBB::tbb fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 # The fingerprint of the analysis code that the store keys its results by (stored_build.hpp):
-# the sources of sets and reach, the compiler and the build type. A change to any of them
+# the sources of sets and reach and of the store's encodings, the compiler and the build type. A change to any of them
 # re-runs the configuration (CONFIGURE_DEPENDS) and makes earlier stored results unreachable.
 file(GLOB_RECURSE SWITCHYARD_ANALYSIS_FILES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/sets/src/* ${PROJECT_SOURCE_DIR}/sets/include/*
-  ${PROJECT_SOURCE_DIR}/reach/src/* ${PROJECT_SOURCE_DIR}/reach/include/*)
+  ${PROJECT_SOURCE_DIR}/reach/src/* ${PROJECT_SOURCE_DIR}/reach/include/*
+  ${PROJECT_SOURCE_DIR}/graph/src/store_codec.cpp ${PROJECT_SOURCE_DIR}/graph/src/stored_build.cpp)
 list(SORT SWITCHYARD_ANALYSIS_FILES)
 set(analysis_digests "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS}")
 foreach(f IN LISTS SWITCHYARD_ANALYSIS_FILES)

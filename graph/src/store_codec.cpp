@@ -26,9 +26,18 @@ class Writer {
   void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
   void size(std::size_t n) { u64(static_cast<std::uint64_t>(n)); }
+  // n, a bitmap of the entries whose bits are not all zero (-0.0 counts as non-zero), then
+  // those entries: tubes of block-diagonal dynamics are two-thirds exact zeros.
   void doubles(const double* p, std::size_t n) {
     size(n);
-    out_.append(reinterpret_cast<const char*>(p), n * sizeof(double));  // NOLINT: IEEE bits, little-endian
+    const std::size_t at = out_.size();
+    out_.append((n + 7) / 8, '\0');
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto bits = std::bit_cast<std::uint64_t>(p[i]);
+      if (bits == 0) continue;
+      out_[at + i / 8] = static_cast<char>(static_cast<unsigned char>(out_[at + i / 8]) | (1u << (i % 8)));
+      u64(bits);
+    }
   }
   void text(std::string_view s) {
     size(s.size());
@@ -117,13 +126,20 @@ class Reader {
   }
   Index dim() {
     const std::int64_t d = i64();
-    if (d < 0 || d > (1 << 24)) fail("a dimension out of range");
+    if (d < 0 || d > (1 << 20)) fail("a dimension out of range");
     return static_cast<Index>(d);
   }
   void doubles(double* p, std::size_t n) {
-    if (count(sizeof(double)) != n) fail("a size that disagrees with the shape");
-    std::memcpy(p, in_.data() + pos_, n * sizeof(double));
-    pos_ += n * sizeof(double);
+    if (u64() != n) fail("a size that disagrees with the shape");
+    need((n + 7) / 8);
+    const std::size_t mask = pos_;
+    pos_ += (n + 7) / 8;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool set = (static_cast<unsigned char>(in_[mask + i / 8]) >> (i % 8)) & 1u;
+      p[i] = set ? f64() : 0.0;
+      if (set && std::bit_cast<std::uint64_t>(p[i]) == 0) fail("a zero marked as non-zero");
+    }
+    if (n % 8 != 0 && (static_cast<unsigned char>(in_[mask + n / 8]) >> (n % 8)) != 0) fail("bits set past the end of a bitmap");
   }
   std::string text() {
     const std::size_t n = count(1);
@@ -132,13 +148,13 @@ class Reader {
     return s;
   }
   Eigen::VectorXd vec() {
-    const std::size_t n = peek_count();
-    Eigen::VectorXd v(static_cast<Index>(n));
-    doubles(v.data(), n);
+    Eigen::VectorXd v(static_cast<Index>(peek_count()));
+    doubles(v.data(), static_cast<std::size_t>(v.size()));
     return v;
   }
   Eigen::MatrixXd mat() {
     const Index r = dim(), c = dim();
+    if (static_cast<std::size_t>(r) * static_cast<std::size_t>(c) / 8 > in_.size() - pos_) fail("a shape beyond the end");
     Eigen::MatrixXd m(r, c);
     doubles(m.data(), static_cast<std::size_t>(r * c));
     return m;
@@ -170,11 +186,12 @@ class Reader {
   void need(std::size_t n) const {
     if (in_.size() - pos_ < n) fail("truncated");
   }
+  // The next size, not consumed; at most 8 entries per remaining bitmap byte.
   std::size_t peek_count() {
     need(8);
     std::uint64_t n;
     std::memcpy(&n, in_.data() + pos_, 8);
-    if (n > (in_.size() - pos_ - 8) / sizeof(double)) fail("a length beyond the end");
+    if (n / 8 > in_.size() - pos_ - 8) fail("a length beyond the end");
     return static_cast<std::size_t>(n);
   }
   std::string_view in_;
@@ -197,8 +214,9 @@ template <class Plain>
 reach::PerSample<Plain> read_per_sample(Reader& r) {
   const Index rows = r.dim(), cols = r.dim();
   if (Plain::ColsAtCompileTime == 1 && cols != 1) r.fail("a vector sample with more than one column");
+  if (static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) > (std::size_t{1} << 20)) r.fail("a sample shape out of range");
   reach::PerSample<Plain> p(rows, cols);
-  const std::size_t n = r.count(8 + static_cast<std::size_t>(rows * cols) * sizeof(double));
+  const std::size_t n = r.count(8 + static_cast<std::size_t>(rows * cols + 7) / 8);
   p.reserve(n);
   for (std::size_t s = 0; s < n; ++s) {
     auto m = p.push_back_zero();

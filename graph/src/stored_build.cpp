@@ -2,11 +2,13 @@
 //
 // Names: a pair's texts name its two modes and the state coordinates. The store keys results
 // by content only, so the analysis runs on copies of the modes whose names are placeholders
-// that no library name can contain: mode i is "\x1e<i>\x1f", state c is "\x1eX<c>\x1f". Before
-// a result is stored, the placeholders of its two modes become "\x1eF\x1f" (from) and
+// that no library name can contain: source mode i is "\x1e<i>\x1f", target mode j (a second
+// copy, so that a pair (i, i) also names two modes) "\x1eT<j>\x1f", state c "\x1eX<c>\x1f".
+// Before a result is stored, its two modes' placeholders become "\x1eF\x1f" (from) and
 // "\x1eT\x1f" (to); on the way out they become the library's names. The names enter the
 // analysis only as text (plain "{}" substitution), so the texts come out as a build with the
-// real names writes them; the tests compare the JSON byte for byte.
+// real names writes them; the tests compare the JSON byte for byte, also for two modes of
+// equal content (which share their rows: the pair (a, b) reads the row of (a, a)).
 
 #include <switchyard/graph/stored_build.hpp>
 
@@ -34,11 +36,14 @@ namespace {
 constexpr char kOpen = '\x1e', kClose = '\x1f';
 
 std::string mode_placeholder(std::size_t i) { return fmt::format("{}{}{}", kOpen, i, kClose); }
+std::string target_placeholder(std::size_t j) { return fmt::format("{}T{}{}", kOpen, j, kClose); }
 std::string state_placeholder(std::size_t c) { return fmt::format("{}X{}{}", kOpen, c, kClose); }
 const std::string kFromText = std::string{kOpen} + "F" + kClose;
 const std::string kToText = std::string{kOpen} + "T" + kClose;
 
-std::vector<reach::SetpointMode> placeholder_modes(const ModeLibrary& lib) {
+// The library's modes under placeholder names: mode_placeholder(i), or target_placeholder(i)
+// for the copies that are the targets of pairs.
+std::vector<reach::SetpointMode> placeholder_modes(const ModeLibrary& lib, bool targets) {
   std::vector<reach::SetpointMode> out = lib.modes;
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (lib.modes[i].name.find(kOpen) != std::string::npos)
@@ -46,7 +51,7 @@ std::vector<reach::SetpointMode> placeholder_modes(const ModeLibrary& lib) {
     if (lib.modes[i].state_names != lib.modes[0].state_names)
       throw std::invalid_argument(fmt::format("build_graph_with_store: modes '{}' and '{}' name the states differently",
                                               lib.modes[0].name, lib.modes[i].name));
-    out[i].name = mode_placeholder(i);
+    out[i].name = targets ? target_placeholder(i) : mode_placeholder(i);
     for (std::size_t c = 0; c < out[i].state_names.size(); ++c)
       if (!out[i].state_names[c].empty()) out[i].state_names[c] = state_placeholder(c);
   }
@@ -62,10 +67,12 @@ std::string store_text(std::string_view text, std::size_t i, std::size_t j) {
   std::string s(text);
   if (s.find(kOpen) == std::string::npos) return s;
   replace_all(s, mode_placeholder(i), kFromText);
-  if (i != j) replace_all(s, mode_placeholder(j), kToText);
+  replace_all(s, target_placeholder(j), kToText);
   for (std::size_t at = s.find(kOpen); at != std::string::npos; at = s.find(kOpen, at + 1)) {
     const char c = at + 1 < s.size() ? s[at + 1] : '\0';
-    if (c != 'F' && c != 'T' && c != 'X') throw std::logic_error("build_graph_with_store: a pair's text names a third mode");
+    const bool known = s.compare(at, kFromText.size(), kFromText) == 0 || s.compare(at, kToText.size(), kToText) == 0 ||
+                       (c == 'X' && at + 2 < s.size() && s[at + 2] >= '0' && s[at + 2] <= '9');
+    if (!known) throw std::logic_error("build_graph_with_store: a pair's text names a third mode");
   }
   return s;
 }
@@ -168,7 +175,8 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
   const std::size_t n = library.modes.size();
   StoredBuild out;
   const auto t0 = clock::now();
-  const std::vector<reach::SetpointMode> modes = placeholder_modes(library);
+  const std::vector<reach::SetpointMode> modes = placeholder_modes(library, false);
+  const std::vector<reach::SetpointMode> targets = placeholder_modes(library, true);
   std::vector<std::string> canonical(n);
   for (std::size_t i = 0; i < n; ++i) canonical[i] = mode_canonical_bytes(library.modes[i]);
   const std::vector<StoreId> ids = store.mode_ids(canonical);
@@ -240,7 +248,7 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, missing.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t q = r.begin(); q != r.end(); ++q) {
         const std::size_t k = missing[q], i = k / n, j = k % n;
-        const reach::PairAnalysis pa = reach::analyse_pair(modes[i], modes[j], tubes[i], pair_options);
+        const reach::PairAnalysis pa = reach::analyse_pair(modes[i], targets[j], tubes[i], pair_options);
         enc[k] = encode_pair_analysis(pa, [&](std::string_view s) { return store_text(s, i, j); });
         writer.add({ids[i], ids[j], enc[k]});
         if (remaining[i].fetch_sub(1) == 1) tubes[i] = reach::ModeTube{};
