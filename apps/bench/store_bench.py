@@ -92,25 +92,32 @@ for suffix in ("", "-wal", "-shm"):
         os.remove(store + suffix)
 
 print(f"switchyard graph --store at N = {N} (seed {args.seed}), {os.cpu_count()} cores")
-print(f"{'run':<18}{'wall s':>9}{'cpu s':>9}{'tubes':>7}{'pairs':>9}{'read':>9}{'store MB':>10}   without store: wall s, cpu s")
+print("wall and cpu: the whole process (load, store, analysis, Algorithm 1, JSON); analysis: the tube and pair stages")
+print("(with the store: looking up, reading and decoding included), wall seconds as the summary prints them")
+print(f"{'run':<18}{'wall s':>9}{'cpu s':>9}{'analysis':>9}{'tubes':>7}{'pairs':>9}{'read':>9}{'store MB':>10}"
+      "   without store: wall s, cpu s, analysis s")
 full = None
 for label, lib, want_tubes, want_pairs in libraries:
     ref_json = os.path.join(WORK, "reference.json")
-    ref_wall, ref_cpu, _ = run([SY, "graph", lib, "--json", ref_json])
+    ref_wall, ref_cpu, ref_out = run([SY, "graph", lib, "--json", ref_json])
     out_json = os.path.join(WORK, "stored.json")
     wall, cpu, out = run([SY, "graph", lib, "--store", store, "--json", out_json])
     m = re.search(r"computed (\d+) tubes and (\d+) pairs, read (\d+) tubes and (\d+) pairs", out)
     tubes, pairs, read = int(m.group(1)), int(m.group(2)), int(m.group(4))
+    stages = lambda text: sum(map(float, re.search(r"time: tubes ([0-9.]+) s, pairs ([0-9.]+) s", text).groups()))
+    analysis, ref_analysis = stages(out), stages(ref_out)
     size = sum(os.path.getsize(store + s) for s in ("", "-wal") if os.path.exists(store + s)) / 1e6
-    print(f"{label:<18}{wall:9.2f}{cpu:9.2f}{tubes:7d}{pairs:9d}{read:9d}{size:10.1f}   {ref_wall:.2f}, {ref_cpu:.2f}")
+    print(f"{label:<18}{wall:9.2f}{cpu:9.2f}{analysis:9.2f}{tubes:7d}{pairs:9d}{read:9d}{size:10.1f}"
+          f"   {ref_wall:.2f}, {ref_cpu:.2f}, {ref_analysis:.2f}")
     if full is None:
-        full = (wall, cpu)
+        full = (wall, cpu, analysis)
     if open(ref_json, "rb").read() != open(out_json, "rb").read():
         failures.append(f"{label}: the JSON differs from the build without the store")
     if tubes != want_tubes or pairs != want_pairs:
         failures.append(f"{label}: computed {tubes} tubes and {pairs} pairs, expected {want_tubes} and {want_pairs}")
     if label != "full build":
-        print(f"{'':<18}{100 * wall / full[0]:8.1f}%{100 * cpu / full[1]:8.1f}%  of the full build's wall and cpu")
+        print(f"{'':<18}{100 * wall / full[0]:8.1f}%{100 * cpu / full[1]:8.1f}%{100 * analysis / full[2]:8.1f}%"
+              "  of the full build through the store")
 
 for f in failures:
     print("FAIL:", f)

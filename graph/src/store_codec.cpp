@@ -20,7 +20,10 @@ using Index = Eigen::Index;
 
 class Writer {
  public:
-  explicit Writer(std::string_view tag) { out_.append(tag); }
+  explicit Writer(std::string_view tag, std::size_t expected_bytes = 0) {
+    out_.reserve(tag.size() + expected_bytes);
+    out_.append(tag);
+  }
   void u8(std::uint8_t v) { out_.push_back(static_cast<char>(v)); }
   void u64(std::uint64_t v) { out_.append(reinterpret_cast<const char*>(&v), sizeof v); }  // NOLINT: little-endian bytes
   void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
@@ -346,7 +349,9 @@ reach::PairAnalysis decode_pair_analysis(std::string_view bytes, const TextMap& 
 }
 
 std::string encode_mode_tube(const reach::ModeTube& t) {
-  Writer w("swtube1");
+  // About the encoded size (every double non-zero), so that the string grows once.
+  const auto per_sample = static_cast<std::size_t>(3 * t.k * t.k + 3 * t.k + 1);
+  Writer w("swtube1", t.times.size() * (8 * per_sample + 64) + 4096);
   w.doubles(t.times.data(), t.times.size());
   w.u8(t.converged ? 1 : 0);
   w.text(t.initial_approximation);

@@ -220,20 +220,19 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
     const std::size_t i = need[q];
     if (tube_bytes[i].empty()) {
       tubes[i] = reach::mode_tube(modes[i], options.tube);
-      tube_bytes[i] = encode_mode_tube(tubes[i]);
       computed[i] = 1;
     } else {
       tubes[i] = decode_mode_tube(tube_bytes[i], modes[i].name);
+      tube_bytes[i] = std::string();
     }
   });
   for (std::size_t i : need) {
     if (computed[i]) {
-      store.put_tube(settings, ids[i], tube_bytes[i]);
+      store.put_tube(settings, ids[i], encode_mode_tube(tubes[i]));  // one at a time: a tube is ~0.2 MB
       ++out.stats.tubes_computed;
     } else {
       ++out.stats.tubes_read;
     }
-    tube_bytes[i] = std::string();
   }
   const auto t1 = clock::now();
 
