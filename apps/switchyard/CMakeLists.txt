@@ -13,4 +13,14 @@ if(TARGET switchyard_figures)
   target_link_libraries(switchyard PRIVATE switchyard_figures)
   target_compile_definitions(switchyard PRIVATE SWITCHYARD_HAVE_FIGURES=1)
 endif()
+# Graph construction over MPI (docs/graph.md): built when CMake finds MPI (Debian: libopenmpi-dev),
+# used only when the command runs under mpirun; without MPI nothing changes.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the removed C++ bindings
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_sources(switchyard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mpi/graph_mpi.cpp)
+  target_link_libraries(switchyard PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(switchyard PRIVATE SWITCHYARD_HAVE_MPI=1)
+  message(STATUS "switchyard: MPI found (${MPI_CXX_LIBRARIES}): graph runs under mpirun")
+endif()
 install(TARGETS switchyard RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,6 +2,14 @@
 
 #include "cli.hpp"
 
+#include <thread>
+
+#include <tbb/global_control.h>
+
+#ifdef SWITCHYARD_HAVE_MPI
+#include "mpi/graph_mpi.hpp"
+#endif
+
 namespace switchyard::cli {
 
 namespace sg = switchyard::graph;
@@ -42,7 +50,55 @@ struct GraphArgs {
   bool rebuild_store = false;
 };
 
+#ifdef SWITCHYARD_HAVE_MPI
+// Under mpirun: rank 0 runs the command (outputs, summary) and hands out rows; the other ranks
+// load the same library and compute rows. Any error ends the whole job (MPI_Abort), so that no
+// rank waits forever and rank 0 commits no output.
+int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
+  // The ranks of one node share its cores: each one's threads get its share.
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const int per_node = std::max(1, local ? std::atoi(local) : 1);
+  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  try {
+    if (a.store) throw ExitWith{kUsage, "--store is not supported under MPI yet (run the store build in one process)"};
+    if (mpi.rank() != 0) {
+      const sg::ModeLibrary lib = load(a.library);
+      serve_graph_mpi_rows(mpi, lib, a.analysis.options(lib));
+      return kOk;
+    }
+    Outputs outputs({a.library});
+    sg::OutputFile* json = outputs.add("--json", a.json);
+    sg::OutputFile* dot = outputs.add("--dot", a.dot);
+    const Out out{outputs.any_stdout()};
+    const sg::ModeLibrary lib = load(a.library);
+    sg::BuildOptions options = a.analysis.options(lib);
+    Progress progress(fmt::format("analysing {} pairs on {} ranks", lib.modes.size() * lib.modes.size(), mpi.size()));
+    options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
+    MpiBuildStats stats;
+    const sg::BuiltGraph b = build_graph_mpi_root(mpi, lib, options, stats);
+    progress.finish();
+    print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
+    out("mpi: {} ranks ({} threads each), rows computed per rank: {}; received {} bytes for {} pairs ({:.0f} bytes per pair)\n",
+        mpi.size(), threads, fmt::join(stats.rows_per_rank, " "), stats.bytes_received, stats.pairs_received,
+        stats.pairs_received ? static_cast<double>(stats.bytes_received) / static_cast<double>(stats.pairs_received) : 0.0);
+    if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
+    Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
+    outputs.commit();
+    return kOk;
+  } catch (const ExitWith& e) {
+    mpi.abort(e.code, e.message);
+  } catch (const std::exception& e) {
+    mpi.abort(kInternal, fmt::format("internal error: {}", e.what()));
+  }
+}
+#endif
+
 int run_graph(const GraphArgs& a) {
+#ifdef SWITCHYARD_HAVE_MPI
+  const MpiSession mpi;
+  if (mpi.active()) return run_graph_mpi(a, mpi);
+#endif
   Outputs outputs({a.library});
   sg::OutputFile* json = outputs.add("--json", a.json);
   sg::OutputFile* dot = outputs.add("--dot", a.dot);

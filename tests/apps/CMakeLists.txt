@@ -88,3 +88,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli_store_failures COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/store_cli.py ${SY} ${OUT}/store-failures)
   set_tests_properties(cli_store_failures PROPERTIES LABELS "unit;cli" TIMEOUT 600)
 endif()
+
+# --- graph over MPI (docs/graph.md): 2 and 3 ranks against one process, a killed rank ---------
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND Python3_Interpreter_FOUND)
+  add_test(NAME cli_mpi_graph COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.py ${MPIEXEC_EXECUTABLE} ${SY}
+    ${OUT}/mpi)
+  set_tests_properties(cli_mpi_graph PROPERTIES LABELS "unit;cli" TIMEOUT 600)
+endif()

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""switchyard graph under mpirun (docs/graph.md, "Graph construction over MPI").
+
+- 2 and 3 ranks (oversubscribed on loopback) write the JSON of the one-process run, byte for byte;
+- a rank killed mid-run (SIGKILL to the process of rank 1) makes the job fail with a non-zero
+  exit and a message, and leaves no output file.
+
+usage: mpi_cli.py MPIEXEC SWITCHYARD WORK_DIR
+"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+MPIEXEC, SY, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
+shutil.rmtree(WORK, ignore_errors=True)
+os.makedirs(WORK)
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl="self,tcp",
+           OMPI_MCA_btl_tcp_if_include="lo", OMPI_MCA_oob_tcp_if_include="lo")
+failures = []
+
+
+def path(name):
+    return os.path.join(WORK, name)
+
+
+def mpirun(k, args):
+    return [MPIEXEC, "-n", str(k), "--oversubscribe", SY] + args
+
+
+lib = path("lib.toml")
+subprocess.run([SY, "synth", "--modes", "30", "--seed", "2", "--no-density", "-o", lib], check=True, capture_output=True)
+subprocess.run([SY, "graph", lib, "--json", path("one.json")], check=True, capture_output=True)
+one = open(path("one.json"), "rb").read()
+for k in (2, 3):
+    p = subprocess.run(mpirun(k, ["graph", lib, "--json", path(f"k{k}.json")]), capture_output=True, text=True, env=env, timeout=600)
+    if p.returncode != 0:
+        failures.append(f"{k} ranks: exit {p.returncode}\n{p.stderr[-2000:]}")
+    elif open(path(f"k{k}.json"), "rb").read() != one:
+        failures.append(f"{k} ranks: the JSON differs from the one-process run")
+    elif f"mpi: {k} ranks" not in p.stdout:
+        failures.append(f"{k} ranks: no MPI summary line: {p.stdout[-500:]}")
+
+
+def rank_of(pid):
+    try:
+        with open(f"/proc/{pid}/environ", "rb") as f:
+            for item in f.read().split(b"\0"):
+                if item.startswith(b"OMPI_COMM_WORLD_RANK="):
+                    return int(item.split(b"=")[1])
+    except OSError:
+        pass
+    return None
+
+
+def descendants(pid):
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            with open(f"/proc/{p}/task/{p}/children") as f:
+                kids = [int(x) for x in f.read().split()]
+        except OSError:
+            kids = []
+        out += kids
+        todo += kids
+    return out
+
+
+# A run long enough to be killed in the middle.
+big = path("big.toml")
+subprocess.run([SY, "synth", "--modes", "80", "--seed", "3", "--no-density", "-o", big], check=True, capture_output=True)
+out = path("killed.json")
+job = subprocess.Popen(mpirun(2, ["graph", big, "--json", out]), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+victim = None
+deadline = time.time() + 60
+while victim is None and time.time() < deadline and job.poll() is None:
+    for pid in descendants(job.pid):
+        if rank_of(pid) == 1:
+            victim = pid
+    time.sleep(0.2)
+if victim is None:
+    failures.append("could not find the process of rank 1")
+else:
+    time.sleep(1.0)
+    os.kill(victim, signal.SIGKILL)
+_, err = job.communicate(timeout=300)
+if victim is not None:
+    if job.returncode == 0:
+        failures.append("a killed rank: the job still exited 0")
+    if not err.strip():
+        failures.append("a killed rank: no message")
+    if os.path.exists(out):
+        failures.append("a killed rank: an output file was left")
+    left = [n for n in os.listdir(WORK) if ".tmp" in n]
+    if left:
+        failures.append(f"a killed rank: temporary files left: {left}")
+
+for f in failures:
+    print("FAIL:", f)
+print(f"mpi_cli: {len(failures)} failures")
+sys.exit(1 if failures else 0)
