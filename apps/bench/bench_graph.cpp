@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include <switchyard/graph.hpp>
+#include <switchyard/graph/store_codec.hpp>
 
 namespace {
 
@@ -128,3 +129,37 @@ void graph_build_synthetic(benchmark::State& state) {
 BENCHMARK(graph_build_synthetic)->Arg(6)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
+
+// The store's and MPI's per-pair codec (docs/graph.md, "The incremental store" and "over MPI"):
+// encode and decode every pair analysis of `switchyard synth --modes 40 --seed 2`; the
+// counters are per pair.
+namespace {
+std::vector<reach::PairAnalysis> synthetic_pairs() {
+  static const std::vector<reach::PairAnalysis> pairs = build_graph(synthetic_library(40, 2)).pairs;
+  return pairs;
+}
+const TextMap kSame = [](std::string_view s) { return std::string(s); };
+}  // namespace
+
+void graph_encode_pair_analysis(benchmark::State& state) {
+  const std::vector<reach::PairAnalysis> pairs = synthetic_pairs();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    for (const auto& p : pairs) bytes += encode_pair_analysis(p, kSame).size();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * pairs.size()));
+  state.counters["bytes_per_pair"] = static_cast<double>(bytes) / static_cast<double>(pairs.size());
+}
+BENCHMARK(graph_encode_pair_analysis)->Unit(benchmark::kMillisecond);
+
+void graph_decode_pair_analysis(benchmark::State& state) {
+  std::vector<std::string> enc;
+  for (const auto& p : synthetic_pairs()) enc.push_back(encode_pair_analysis(p, kSame));
+  for (auto _ : state) {
+    for (const auto& e : enc) benchmark::DoNotOptimize(decode_pair_analysis(e, kSame));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * enc.size()));
+}
+BENCHMARK(graph_decode_pair_analysis)->Unit(benchmark::kMillisecond);

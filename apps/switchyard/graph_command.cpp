@@ -2,6 +2,8 @@
 
 #include "cli.hpp"
 
+#include <algorithm>
+#include <numeric>
 #include <thread>
 
 #include <tbb/global_control.h>
@@ -82,6 +84,11 @@ int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
     out("mpi: {} ranks ({} threads each), rows computed per rank: {}; received {} bytes for {} pairs ({:.0f} bytes per pair)\n",
         mpi.size(), threads, fmt::join(stats.rows_per_rank, " "), stats.bytes_received, stats.pairs_received,
         stats.pairs_received ? static_cast<double>(stats.bytes_received) / static_cast<double>(stats.pairs_received) : 0.0);
+    std::vector<double> rs = stats.row_seconds;
+    std::sort(rs.begin(), rs.end());
+    const auto at = [&rs](double q) { return rs[static_cast<std::size_t>(q * static_cast<double>(rs.size() - 1))]; };
+    out("mpi: seconds per row (a tube and {} pairs): min {:.4f}, median {:.4f}, p90 {:.4f}, p99 {:.4f}, max {:.4f}, sum {:.3f}\n",
+        lib.modes.size(), at(0), at(0.5), at(0.9), at(0.99), at(1), std::accumulate(rs.begin(), rs.end(), 0.0));
     if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
     Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
     outputs.commit();

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -23,7 +24,7 @@ namespace sg = switchyard::graph;
 namespace {
 
 constexpr int kTagWork = 1;    // rank 0 -> worker: one int64, a row, or -1: stop
-constexpr int kTagResult = 2;  // worker -> rank 0: int64 row, then per pair u64 size + bytes
+constexpr int kTagResult = 2;  // worker -> rank 0: int64 row, f64 seconds, then per pair u64 size + bytes
 
 const sg::TextMap kSameText = [](std::string_view s) { return std::string(s); };
 
@@ -34,6 +35,7 @@ int env_int(const char* name) {
 
 // Row i: its tube and its N pairs, each encoded, as one message body after the row index.
 std::string compute_row(const sg::ModeLibrary& lib, const sg::BuildOptions& options, std::int64_t row) {
+  const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = lib.modes.size(), i = static_cast<std::size_t>(row);
   const reach::ModeTube tube = reach::mode_tube(lib.modes[i], options.tube);
   reach::PairOptions po = options.pair;
@@ -43,6 +45,8 @@ std::string compute_row(const sg::ModeLibrary& lib, const sg::BuildOptions& opti
     enc[j] = sg::encode_pair_analysis(reach::analyse_pair(lib.modes[i], lib.modes[j], tube, po), kSameText);
   });
   std::string out(reinterpret_cast<const char*>(&row), sizeof row);  // NOLINT: little-endian, like the codec
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.append(reinterpret_cast<const char*>(&seconds), sizeof seconds);  // NOLINT
   for (const std::string& e : enc) {
     const std::uint64_t len = e.size();
     out.append(reinterpret_cast<const char*>(&len), sizeof len);  // NOLINT
@@ -51,13 +55,16 @@ std::string compute_row(const sg::ModeLibrary& lib, const sg::BuildOptions& opti
   return out;
 }
 
-// Decodes a row message into pairs[row * n ...]; returns the row.
-std::int64_t take_row(const std::string& msg, std::size_t n, std::vector<reach::PairAnalysis>& pairs) {
+// Decodes a row message into pairs[row * n ...]; returns the row and adds its time to `stats`.
+std::int64_t take_row(const std::string& msg, std::size_t n, std::vector<reach::PairAnalysis>& pairs, MpiBuildStats& stats) {
   std::int64_t row = -1;
-  if (msg.size() < sizeof row) throw std::runtime_error("mpi: a result message without its row");
+  double seconds = 0;
+  if (msg.size() < sizeof row + sizeof seconds) throw std::runtime_error("mpi: a result message without its row");
   std::memcpy(&row, msg.data(), sizeof row);
+  std::memcpy(&seconds, msg.data() + sizeof row, sizeof seconds);
   if (row < 0 || static_cast<std::size_t>(row) >= n) throw std::runtime_error("mpi: a result for no such row");
-  std::size_t at = sizeof row;
+  stats.row_seconds[static_cast<std::size_t>(row)] = seconds;
+  std::size_t at = sizeof row + sizeof seconds;
   for (std::size_t j = 0; j < n; ++j) {
     std::uint64_t len = 0;
     if (msg.size() - at < sizeof len) throw std::runtime_error("mpi: a truncated result message");
@@ -73,9 +80,19 @@ std::int64_t take_row(const std::string& msg, std::size_t n, std::vector<reach::
 
 void send_work(std::int64_t row, int to) { MPI_Send(&row, 1, MPI_INT64_T, to, kTagWork, MPI_COMM_WORLD); }
 
-std::string receive_result(int* from) {
+// Waits for a message with `tag` from `source` without spinning: Open MPI's blocking calls
+// busy-wait, which on oversubscribed cores takes the time of the ranks that compute.
+MPI_Status wait_for(int source, int tag) {
   MPI_Status st;
-  MPI_Probe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &st);
+  for (int flag = 0;;) {
+    MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &st);
+    if (flag) return st;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+}
+
+std::string receive_result(int* from) {
+  const MPI_Status st = wait_for(MPI_ANY_SOURCE, kTagResult);
   int count = 0;
   MPI_Get_count(&st, MPI_BYTE, &count);
   std::string msg(static_cast<std::size_t>(count), '\0');
@@ -115,6 +132,7 @@ sg::BuiltGraph build_graph_mpi_root(const MpiSession& mpi, const sg::ModeLibrary
   sg::BuiltGraph out;
   out.pairs.resize(n * n);
   stats.rows_per_rank.assign(static_cast<std::size_t>(mpi.size()), 0);
+  stats.row_seconds.assign(n, 0.0);
   const auto t0 = clock::now();
   std::int64_t next = 0;
   const auto rows = static_cast<std::int64_t>(n);
@@ -128,7 +146,7 @@ sg::BuiltGraph build_graph_mpi_root(const MpiSession& mpi, const sg::ModeLibrary
     }
   std::size_t done = 0;
   auto handle = [&](const std::string& msg, int from) {
-    take_row(msg, n, out.pairs);
+    take_row(msg, n, out.pairs, stats);
     stats.bytes_received += msg.size();
     stats.pairs_received += n;
     ++stats.rows_per_rank[static_cast<std::size_t>(from)];
@@ -150,7 +168,7 @@ sg::BuiltGraph build_graph_mpi_root(const MpiSession& mpi, const sg::ModeLibrary
       handle(msg, from);
     } else if (next < rows) {
       const std::string msg = compute_row(lib, options, next++);
-      take_row(msg, n, out.pairs);
+      take_row(msg, n, out.pairs, stats);
       ++stats.rows_per_rank[0];
       ++done;
       if (options.progress) options.progress(done * n, n * n);
@@ -173,6 +191,7 @@ void serve_graph_mpi_rows(const MpiSession& mpi, const sg::ModeLibrary& lib, con
   (void)mpi;
   for (;;) {
     std::int64_t row = 0;
+    (void)wait_for(0, kTagWork);
     MPI_Recv(&row, 1, MPI_INT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (row < 0) return;
     const std::string msg = compute_row(lib, options, row);

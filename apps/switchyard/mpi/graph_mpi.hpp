@@ -40,6 +40,7 @@ struct MpiBuildStats {
   std::vector<std::size_t> rows_per_rank;  ///< rows computed by each rank
   std::uint64_t bytes_received = 0;        ///< result bytes rank 0 received
   std::uint64_t pairs_received = 0;
+  std::vector<double> row_seconds;  ///< wall seconds of each row (its tube and N pairs) where computed
 };
 
 /// Rank 0: hands out the rows, computes rows itself, gathers, builds the graph.
