@@ -21,7 +21,7 @@ import time
 
 SY, EXAMPLE, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 QUICK = "--quick" in sys.argv
-DOCUMENTED = {0, 1, 2, 3, 4, 5, 6}
+DOCUMENTED = {0, 1, 2, 3, 4, 5, 6, 7}
 failures = []
 cases = 0
 failed_cases = 0
