@@ -123,5 +123,6 @@ Command add_synth_command(CLI::App& app);
 Command add_check_command(CLI::App& app);
 Command add_paper_command(CLI::App& app);
 Command add_export_command(CLI::App& app);
+Command add_explain_command(CLI::App& app);
 
 }  // namespace switchyard::cli

@@ -25,7 +25,8 @@ int run(int argc, char** argv) {
       "5 a given reference was rejected, 6 a simulated run failed. Output FILE '-' means standard output.");
   const std::vector<sc::Command> commands{sc::add_graph_command(app), sc::add_plan_command(app),  sc::add_sweep_command(app),
                                           sc::add_simulate_command(app), sc::add_synth_command(app), sc::add_check_command(app),
-                                          sc::add_paper_command(app), sc::add_export_command(app)};
+                                          sc::add_paper_command(app), sc::add_export_command(app),
+                                          sc::add_explain_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

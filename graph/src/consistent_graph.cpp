@@ -115,17 +115,19 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
           throw std::invalid_argument(fmt::format("consistent_graph: pair ({}, {}) is a Product without from_refs/to_refs",
                                                   mode_names[i], mode_names[j]));
         }
-        g.transitions.push_back({fi, tj, *p.from_refs, *p.to_refs, p.entry_lower, p.entry_upper, Origin::Paper, p.reason});
+        g.transitions.push_back({fi, tj, *p.from_refs, *p.to_refs, p.entry_lower, p.entry_upper, Origin::Paper, p.reason,
+                                 p.explanation});
         continue;
       }
       if (options.product_cover && p.verdict == reach::Consistency::Consistent && p.largest_product &&
           p.shape != reach::ProductShape::Product) {
         g.transitions.push_back({fi, tj, p.largest_product->first, p.largest_product->second, p.entry_lower, p.entry_upper,
                                  Origin::ProductCover,
-                                 fmt::format("beyond the paper: product box inside a non-product R^ij ({})", p.reason)});
+                                 fmt::format("beyond the paper: product box inside a non-product R^ij ({})", p.reason),
+                                 p.explanation});
         continue;
       }
-      Rejection r{fi, tj, RejectionKind::Unknown, p.reason, p.witness};
+      Rejection r{fi, tj, RejectionKind::Unknown, p.reason, p.witness, p.explanation};
       if (p.verdict == reach::Consistency::NotConsistent) {
         r.kind = RejectionKind::NotConsistent;
       } else if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::NotProduct) {

@@ -31,6 +31,38 @@ json box(const Box& b) {
   return {{"lower", vec(b.lower())}, {"upper", vec(b.upper())}, {"boundary", b.boundary() == Boundary::Open ? "open" : "closed"}};
 }
 
+json numbers(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      a.push_back(x);
+    } else {
+      a.push_back(nullptr);
+    }
+  }
+  return a;
+}
+
+json explanation_object(const reach::Explanation& e) {
+  json j;
+  j["set"] = reach::to_string(e.set);
+  j["inequality"] = e.inequality;
+  j["coordinate"] = e.coordinate >= 0 ? json(e.coordinate) : json(nullptr);
+  j["face"] = e.face >= 0 ? json(e.face) : json(nullptr);
+  auto refs = [](const std::vector<double>& lo, const std::vector<double>& hi) {
+    return lo.empty() && hi.empty() ? json(nullptr) : json{{"lower", numbers(lo)}, {"upper", numbers(hi)}};
+  };
+  j["from_ref"] = refs(e.from_ref_lower, e.from_ref_upper);
+  j["to_ref"] = refs(e.to_ref_lower, e.to_ref_upper);
+  const bool forever = std::isinf(e.time_lower);
+  j["time"] = std::isnan(e.time_lower) || forever ? json(nullptr) : json{e.time_lower, e.time_upper};
+  j["forever"] = forever;
+  j["margin"] = std::isfinite(e.margin) ? json(e.margin) : json(nullptr);
+  j["cover_loss"] = std::isfinite(e.cover_loss) ? json(e.cover_loss) : json(nullptr);
+  j["hint"] = reach::to_string(e.hint);
+  return j;
+}
+
 std::string dot_id(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -198,16 +230,18 @@ std::size_t estimated_size(const ConsistentGraph& g, const std::vector<std::stri
                            const std::vector<std::string>& submode_q) {
   // Per element: the fixed text of its keys and layout; kNumber covers one number with its line.
   constexpr std::size_t kNumber = 40;
+  constexpr std::size_t kExplanation = 600;  // the "explanation" object with a 1-D reference pair
   const auto dim = [](const Eigen::VectorXd& v) { return static_cast<std::size_t>(v.size()); };
   std::size_t n = 1024;
   for (const std::string& m : mode_q) n += 8 + m.size();
   for (std::size_t t = 0; t < g.transitions.size(); ++t) {
     const Transition& x = g.transitions[t];
     n += 400 + mode_q[x.from].size() + mode_q[x.to].size() + submode_q[2 * t].size() + submode_q[2 * t + 1].size() +
-         x.how.size() + kNumber * (2 + 2 * dim(x.from_refs.lower()) + 2 * dim(x.to_refs.lower()));
+         x.how.size() + kNumber * (2 + 2 * dim(x.from_refs.lower()) + 2 * dim(x.to_refs.lower())) +
+         kExplanation + x.explanation.inequality.size();
   }
   for (const Rejection& r : g.rejected) {
-    n += 120 + mode_q[r.from].size() + mode_q[r.to].size() + r.reason.size() +
+    n += 120 + kExplanation + r.explanation.inequality.size() + mode_q[r.from].size() + mode_q[r.to].size() + r.reason.size() +
          (r.witness ? 20 + kNumber * dim(*r.witness) : 0);
   }
   for (std::size_t s = 0; s < g.submode_count(); ++s) {
@@ -253,6 +287,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     e.add("exit_submode", submode_q[2 * t]);
     e.add("entry_submode", submode_q[2 * t + 1]);
     append_quoted(e.key("how"), x.how);
+    append_indented(e.key("explanation"), explanation_object(x.explanation).dump(2), 6);
     e.end();
   });
   append_array(o, "rejected", g.rejected.size(), [&](std::size_t i) {
@@ -263,6 +298,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     append_quoted(e.key("kind"), to_string(r.kind));
     append_quoted(e.key("reason"), r.reason);
     if (r.witness) append_numbers(e.key("witness"), values(*r.witness), 6);
+    append_indented(e.key("explanation"), explanation_object(r.explanation).dump(2), 6);
     e.end();
   });
   append_array(o, "submodes", g.submode_count(), [&](std::size_t s) {
@@ -296,6 +332,8 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
   o.flush();
 }
 }  // namespace
+
+std::string explanation_json(const reach::Explanation& e) { return explanation_object(e).dump(2); }
 
 std::string graph_json(const ConsistentGraph& g) {
   std::string out;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "consistency_detail.hpp"
+#include "explain_detail.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
 #include "row_order.hpp"
@@ -170,7 +171,10 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
   ConsistencyResult res;
   if (table.structural_fail) {
     res.verdict = Consistency::NotConsistent;
-    if (ask.reasons) res.reason = table.structural_reason;
+    if (ask.reasons) {
+      res.reason = table.structural_reason;
+      res.explanation.set = DecidingSet::S_to;
+    }
     return res;
   }
   if (table.unsupported) {
@@ -180,9 +184,11 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
   }
   if (ask.inside ? *ask.inside : initial_inside(from, to, ri, ri, rj, rj)) {
     res.verdict = Consistency::Consistent;
-    if (ask.reasons)
+    if (ask.reasons) {
       res.reason = fmt::format("S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0}: every state has entered at t* = 0",
                                from.name, to.name);
+      res.explanation = explain_initial_inside(RefRange::point(ri, rj));
+    }
     return res;
   }
   PointScan ps;
@@ -199,10 +205,12 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
       if (eq_inside && some_row(table.eq_out.rows(), first,
                                 [&](Eigen::Index q) { return row_holds(table.eq_out, q, ri.data(), rj.data()); })) {
         res.verdict = Consistency::NotConsistent;
-        if (ask.reasons)
+        if (ask.reasons) {
           res.reason = fmt::format("the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, stays "
                                    "there forever, outside the closure of S_{1}(r_{1})",
                                    from.name, to.name);
+          res.explanation = explain_equilibrium(from, to, table, RefRange::point(ri, rj));
+        }
         return res;
       }
     }
@@ -213,6 +221,7 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
     res.entry_upper = table.times[ps.entry_sample];
     res.entry_lower = std::min(table.times[ps.first_possible], res.entry_upper);
     if (!ask.reasons) return res;
+    res.explanation = explain_entered(from, to, table, RefRange::point(ri, rj), ps.entry_sample);
     res.reason = fmt::format(
         "the tube of S_{0}(r_{0}) lies inside an inner approximation of S_{1}(r_{1}) at t* = {2:.4g} s and inside "
         "X_{0} on [0, t*]; no state can enter before {3:.4g} s",
@@ -230,6 +239,7 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
       if (ask.reasons) {
         res.reason = *why;
         res.witness = w;
+        res.explanation = explain_equilibrium(from, to, table, RefRange::point(ri, rj));
       }
       return res;
     }
@@ -241,6 +251,7 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
         if (ask.reasons) {
           res.reason = ew->reason;
           res.witness = ew->x0;
+          res.explanation = explain_exit(from, table, RefRange::point(ri, rj), ew->row, ew->time, ew->excess);
         }
         return res;
       }
@@ -248,6 +259,8 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
   }
   res.verdict = Consistency::Unknown;
   if (!ask.reasons) return res;
+  res.explanation = explain_undecided(from, to, tube, table, RefRange::point(ri, rj), horizon,
+                                      ps.x_failed ? std::optional<std::size_t>(ps.x_fail_segment) : std::nullopt);
   if (ps.x_failed)
     res.reason = fmt::format(
         "undecided: X_{} could not be shown on [{:.4g}, {:.4g}] s before the tube entered S_{}", from.name,

@@ -36,6 +36,9 @@ inline constexpr std::size_t kExitScanSamples = 4000;  ///< samples scanned for 
 struct ExitWitness {
   std::string reason;
   Eigen::VectorXd x0;  ///< the initial state at a representative r_i of the box
+  std::size_t row = 0;   ///< the outer row of X_i (PairTable::xout_a) it violates ...
+  double time = 0.0;     ///< ... at this sample time ...
+  double excess = 0.0;   ///< ... by at least this much (a·x − b, rounded to nearest)
 };
 std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube,
                                             const PairTable& table, const Eigen::VectorXd& ri_lo,

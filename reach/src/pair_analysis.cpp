@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "consistency_detail.hpp"
+#include "explain_detail.hpp"
 #include "fast_paths.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
@@ -568,6 +569,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   if (!(options.unbounded_cap > 0)) throw std::invalid_argument("analyse_pair: unbounded_cap must be > 0");
   PairAnalysis pa;
   const Box Ri = closed_inside(from.references), Rj = closed_inside(to.references);
+  const detail::RefRange whole_range{Ri.lower(), Ri.upper(), Rj.lower(), Rj.upper()};
   // Quick rejections first, from the outer rows of S_j alone (most pairs of a large library
   // end here, before the per-sample table is built).
   {
@@ -576,6 +578,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       pa.verdict = Consistency::NotConsistent;
       pa.shape = ProductShape::Empty;
       pa.reason = fmt::format("R^ij is empty (structural): {}", pre->structural_reason);
+      pa.explanation.set = DecidingSet::S_to;
       return pa;
     }
     if (!pre->unsupported)
@@ -583,6 +586,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         pa.verdict = Consistency::NotConsistent;
         pa.shape = ProductShape::Empty;
         pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, *why);
+        pa.explanation = detail::explain_equilibrium(from, to, *pre, whole_range);
         return pa;
       }
   }
@@ -601,6 +605,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     pa.verdict = Consistency::NotConsistent;
     pa.shape = ProductShape::Empty;
     pa.reason = fmt::format("R^ij is empty (structural): {}", T.structural_reason);
+    pa.explanation.set = DecidingSet::S_to;
     return pa;
   }
   if (T.unsupported) {
@@ -619,6 +624,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     pa.reason = fmt::format("R^ij = R_{0} x R_{1}: S_{0}(r_{0}) lies inside S_{1}(r_{1}) and X_{0} for every pair, so "
                             "every state has entered at t* = 0",
                             from.name, to.name);
+    pa.explanation = detail::explain_initial_inside(whole_range);
     return pa;
   }
   // Where the tube leaves X_i for the whole R_i (once per tube and `from`): every box and point
@@ -648,6 +654,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       pa.reason = fmt::format(
           "R^ij = R_{0} x R_{1}: the whole product box lies in the polytope of t* = {2:.4g} s (exact box test)",
           from.name, to.name, pa.entry_upper);
+      pa.explanation = detail::explain_entered(from, to, T, whole_range, bs.entry_sample);
       if (T.split) {
         pa.reason += "; " + T.split_note;
         pa.inside_at_t_star = false;
@@ -743,6 +750,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
     std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (auto& f : found) good.push_back(std::move(f.second));
   }
+  std::optional<Eigen::VectorXd> seed_point;  // the seed below, when one was tried
   // 2b. A seed the grid may miss: r_i placing the equilibrium at the centre of S_j(r_j) (least
   //     squares over the tracked coordinates that S_j bounds), r_j at the centre of R_j.
   {
@@ -782,6 +790,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       for (Eigen::Index l = 0; l < mi; ++l) ri(l) = std::isfinite(ri(l)) ? std::clamp(ri(l), glo(l), ghi(l)) : glo(l);
       Eigen::VectorXd seed(dims);
       seed << ri, rj_mid;
+      seed_point = seed;
       RoundUpward up;
       const auto ps = detail::scan_point(T, seed.data(), seed.data() + mi, horizon);
       if (ps.entered) good.push_back(seed);
@@ -802,12 +811,24 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       pa.shape = ProductShape::Empty;
       pa.witness = ew->x0;
       pa.reason = fmt::format("R^ij is empty: for every (r_{}, r_{}), {}", from.name, to.name, ew->reason);
+      pa.explanation = detail::explain_exit(from, T, whole_range, ew->row, ew->time, ew->excess);
       return pa;
     }
     pa.verdict = Consistency::Unknown;
     pa.shape = ProductShape::Empty;
     pa.reason = fmt::format("no reference pair of a {}-point grid over R_{} x R_{} was proven consistent", total,
                             from.name, to.name);
+    // What limits the pairs closest to a decision: the centre of the (capped) reference box and
+    // the seed of 2b, whichever comes closer (the larger margin).
+    {
+      std::vector<Eigen::VectorXd> points{0.5 * (glo + ghi)};
+      if (seed_point) points.push_back(*seed_point);
+      for (const auto& q : points) {
+        const Explanation e = detail::explain_undecided(from, to, tube, T, detail::RefRange::point(q.head(mi), q.tail(mj)), horizon);
+        if (pa.explanation.set == DecidingSet::None || (!std::isnan(e.margin) && !(e.margin <= pa.explanation.margin)))
+          pa.explanation = e;
+      }
+    }
     return pa;
   }
   pa.verdict = Consistency::Consistent;
@@ -916,6 +937,8 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         "R^ij = {} x {} (up to the approximation): this product is proven consistent (exact box test at t* = {:.4g} "
         "s), contains every consistent pair of a {}-point grid, and each face was pushed out until it failed",
         box_str(hlo.head(mi), hhi.head(mi)), box_str(hlo.tail(mj), hhi.tail(mj)), pa.entry_upper, total);
+    pa.explanation = detail::explain_entered(from, to, T, detail::RefRange{hlo.head(mi), hhi.head(mi), hlo.tail(mj), hhi.tail(mj)},
+                                             bs.entry_sample);
     if (T.split) {
       pa.reason += "; " + T.split_note;
       pa.inside_at_t_star = false;
@@ -950,6 +973,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
         pa.witness = r.witness;
+        pa.explanation = r.explanation;  // the pair (a, d) that fails, and why
         pa.reason = fmt::format(
             "R^ij is not a product: ({0}, {1}) and ({2}, {3}) are proven consistent but ({0}, {3}) is not: {4}",
             vec_str(a), vec_str(good[x].tail(mj)), vec_str(good[y].head(mi)), vec_str(d), r.reason);
@@ -962,6 +986,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
         "{} of {} grid pairs are proven consistent, but neither a product box containing them nor a NotProduct witness "
         "was found",
         good.size(), total);
+    pa.explanation.set = DecidingSet::R;
   }
   // 5. Optionally, a product box inside R^ij, grown from the consistent grid pair closest to the
   //    centroid of the consistent pairs.

@@ -440,6 +440,15 @@ std::shared_ptr<PairTable> build(const SetpointMode& from, const SetpointMode& t
     T->out_ar.push_back(tr.outer[q].ar);
     T->out_b.push_back(tr.outer[q].b);
   }
+  for (const auto& r : tr.inner) {
+    T->in_a.push_back(r.a);
+    T->in_ar.push_back(r.ar);
+    T->in_b.push_back(r.b);
+  }
+  for (const auto& r : xr.inner) {
+    T->x_a.push_back(r.a);
+    T->x_b.push_back(r.b);
+  }
   for (const auto& r : xr.outer) {
     if (r.ar.size() && r.ar.cwiseAbs().maxCoeff() != 0.0) continue;  // X_i does not move with r
     T->xout_a.push_back(r.a);

@@ -149,6 +149,10 @@ struct PairTable {
   // Outer rows of the closure of X_i (fixed): a·x_T <= b; one violated => outside X_i.
   std::vector<Eigen::VectorXd> xout_a;
   std::vector<double> xout_b;
+  // The rows of `in` and of X_i (per segment) as the sets give them, for explanations
+  // (explain.cpp): a·x_T + ar·r_j <= b over from's tracked coordinates (ar empty for X_i).
+  std::vector<Eigen::VectorXd> in_a, in_ar, x_a;
+  std::vector<double> in_b, x_b;
   // Built from the part of S_i outside S_j (outside_part); the rest entered at t = 0.
   bool split = false;
   std::string split_note;

@@ -511,6 +511,9 @@ std::optional<ExitWitness> exit_witness_box(const SetpointMode& from, const Setp
       if (!never_entered) continue;
       ExitWitness w;
       w.x0 = y + from.initial_shift * representative(ri_lo, ri_hi);
+      w.row = q;
+      w.time = tube.times[k];
+      w.excess = lower(state_term(a, tube, P, d) + *mt) - table.xout_b[q];
       w.reason = fmt::format(
           "with w = 0 admissible, the trajectory from the initial state y + shift r_{0} (y = [{1}], the same y for "
           "every r_{0} considered) leaves X_{0} by t = {2:.4g} s (outer row {3}) and stays outside the closure of "

@@ -34,6 +34,7 @@ struct Transition {
   double entry_upper = 0;  ///< every state of S_i(r_i) has entered S_j(r_j) by this time (t*)
   Origin origin = Origin::Paper;
   std::string how;         ///< reach's explanation
+  reach::Explanation explanation;  ///< the inequality that limits it (reach::PairAnalysis::explanation)
 };
 
 /// Why the ordered pair (i, j) is not a transition.
@@ -53,6 +54,7 @@ struct Rejection {
   RejectionKind kind = RejectionKind::Unknown;
   std::string reason;
   std::optional<Eigen::VectorXd> witness;  ///< a failing initial state, when reach found one
+  reach::Explanation explanation;          ///< the inequality that decided it (reach::PairAnalysis::explanation)
 };
 
 /// Options of consistent_graph.

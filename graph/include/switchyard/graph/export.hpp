@@ -25,4 +25,9 @@ std::string plan_json(const ConsistentGraph& graph, const PlanRequest& request, 
 /// grey node so that every mode is drawn.
 std::string graph_dot(const ConsistentGraph& graph);
 
+/// An explanation as the JSON object of "explanation" (docs/graph.md, "Explanations"), as
+/// dump(2) writes it at depth 0: {"set", "inequality", "coordinate", "face", "from_ref",
+/// "to_ref", "time", "forever", "margin", "cover_loss", "hint"}.
+std::string explanation_json(const reach::Explanation& e);
+
 }  // namespace switchyard::graph

@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include <switchyard/reach/explanation.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/sets.hpp>
@@ -40,6 +41,9 @@ struct ConsistencyResult {
   bool inside_at_t_star = true;
   std::string reason;                     ///< why, in words, for every verdict
   std::optional<Eigen::VectorXd> witness;  ///< NotConsistent: an initial state that fails
+  /// Which inequality decided (or, for Unknown, limited) the verdict, and by how much
+  /// (filled with the reason; docs/graph.md, "Explanations").
+  Explanation explanation;
 };
 
 struct ConsistencyOptions {
@@ -80,6 +84,9 @@ struct PairAnalysis {
   bool inside_at_t_star = true;  ///< as in ConsistencyResult
   std::string reason;  ///< for rejected pairs: the proof or why undecided; for products: how
   std::optional<Eigen::VectorXd> witness;  ///< a failing initial state where one is known
+  /// The inequality that decided (or limited) the verdict, at the references it was decided
+  /// at (a product box, a grid pair, a NotProduct pair); docs/graph.md, "Explanations".
+  Explanation explanation;
 };
 
 struct PairOptions {
