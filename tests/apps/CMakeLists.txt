@@ -76,3 +76,17 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli_hostile_long COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli.py ${SY} ${EX} ${OUT}/hostile-long)
   set_tests_properties(cli_hostile_long PROPERTIES LABELS "long;cli" TIMEOUT 1800)
 endif()
+
+# switchyard explain: the hold case (hold-tight.toml) names its limiting bound, margin and hint;
+# one reference pair; a reference outside R; half a pair.
+set(HOLD ${CMAKE_CURRENT_SOURCE_DIR}/hold-tight.toml)
+cli_test(explain_hold "-DARGS=${SY}\;explain\;${HOLD}\;--from\;hold\;--to\;cruise\;--json\;${OUT}/explain-hold.json" -DCODE=0
+  "-DSTDOUT=inequality:   v <= 4.05 (X_hold) (coordinate 1 = v)" -DJSON=${OUT}/explain-hold.json
+  "-DJSON_CHECKS=verdict=unknown\;shape=empty\;explanation.set=X_from\;explanation.coordinate=1\;explanation.hint=finer-step\;explanation.time.0=0.0")
+cli_test(explain_hold_finer "-DARGS=${SY}\;explain\;${HOLD}\;--from\;hold\;--to\;cruise\;--step\;0.02" -DCODE=0
+  "-DSTDOUT=consistent, R^ij product")
+cli_test(explain_point "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast\;--from-ref=2\;--to-ref=3\;--json\;-" -DCODE=0
+  "-DSTDOUT=\"set\": \"S_to\"")
+cli_test(explain_bad_reference "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast\;--from-ref=5\;--to-ref=3\;--json\;${OUT}/explain-bad.json"
+  -DCODE=5 "-DSTDERR=outside R_cruise" -DNOFILE=${OUT}/explain-bad.json)
+cli_test(explain_half_pair "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast\;--from-ref=2" -DCODE=2 "-DSTDERR=give both")
