@@ -297,10 +297,14 @@ Explanation explain_undecided(const SetpointMode& from, const SetpointMode& to, 
     Explanation e = x_explanation(from, t, r, *xf, b);
     const Eigen::VectorXd& a = t.x_a[static_cast<std::size_t>(b.row)];
     e.cover_loss = cover_loss(from, tube, a / norm_or_one(a), *xf);
-    if (!std::isnan(e.cover_loss) && e.margin + e.cover_loss > 0)
-      e.hint = Hint::TighterBallCover;
-    else if (x_point_margin(t, tube, b.row, *xf, r) >= 0 && x_point_margin(t, tube, b.row, *xf + 1, r) >= 0)
+    // The point sets at both ends of the segment: when they hold, the enclosure between them
+    // loses the margin; when the worse of them holds with the cover's loss given back, the
+    // cover does.
+    const double ends = std::min(x_point_margin(t, tube, b.row, *xf, r), x_point_margin(t, tube, b.row, *xf + 1, r));
+    if (ends >= 0)
       e.hint = Hint::FinerStep;
+    else if (!std::isnan(e.cover_loss) && ends + e.cover_loss > 0)
+      e.hint = Hint::TighterBallCover;
     else
       e.hint = Hint::SplitStates;
     return e;

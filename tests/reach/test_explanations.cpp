@@ -152,3 +152,66 @@ TEST_CASE("explanation of a target too small for the disturbance: W, with the li
   CHECK(e.margin >= exact - 1.01 * wb * opt.step * std::exp(k * opt.step));
   CHECK(exact == doctest::Approx(-0.3).epsilon(1e-6));
 }
+
+TEST_CASE("explanation of a ball cover that eats the margin: cover_loss in closed form, and a finer cover decides it") {
+  // e' = -e in 2-D, S_i(r) = r + ball(0, 1), X = {d·x < 1.01} for a unit d: every trajectory keeps
+  // d·e(t) <= e^{-t} <= 1 (margin 0.01 at t = 0). The tube covers the ball by a regular 16-gon
+  // (8 generators) whose support exceeds the ball's by 1/cos(π/16) − 1 = 0.0196 at its vertices:
+  // d at a vertex makes X unprovable, and the explanation says by how much the cover costs.
+  auto mode = [](const char* name, Eigen::VectorXd d, double b) {
+    SetpointMode m{.name = name,
+                   .state_names = {"p", "q"},
+                   .references = Box(vec({-1, -1}), vec({1, 1})),
+                   .equilibrium_offset = vec({0, 0}),
+                   .equilibrium_map = Eigen::MatrixXd::Identity(2, 2),
+                   .tracked = {0, 1},
+                   .dynamics = {-Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Zero(2, 1), {}},
+                   .initial_base = ProductSet(2),
+                   .initial_shift = Eigen::MatrixXd::Identity(2, 2),
+                   .constraints = ProductSet(2)};
+    m.initial_base.add({0, 1}, Ball(vec({0, 0}), 1.0, Boundary::Open));
+    m.constraints.add({0, 1}, HPolytope(d.transpose(), vec({b}), Boundary::Open));
+    return m;
+  };
+  SetpointMode to = mode("to", vec({1, 0}), 100.0);
+  to.initial_base = ProductSet(2);
+  to.initial_base.add({0, 1}, Box(vec({-0.5, -0.5}), vec({0.5, 0.5}), Boundary::Open));
+  TubeOptions opt;
+  opt.step = 0.005;
+  opt.horizon = 20;
+  // A vertex direction of the cover: the direction of largest support of Y0 (a scan of angles).
+  const ModeTube probe = mode_tube(mode("from", vec({1, 0}), 100.0), opt);
+  const Zonotope y0(probe.y0_center, probe.y0_generators);
+  Eigen::VectorXd d(2);
+  double best = 0.0;
+  for (int q = 0; q < 3600; ++q) {
+    const double th = 2 * M_PI * q / 3600;
+    const Eigen::VectorXd u = vec({std::cos(th), std::sin(th)});
+    if (support(y0, u) > best) {
+      best = support(y0, u);
+      d = u;
+    }
+  }
+  const double loss = 1.0 / std::cos(M_PI / 16) - 1.0;
+  REQUIRE(best - 1.0 == doctest::Approx(loss).epsilon(1e-3));
+  const SetpointMode from = mode("from", d, 1.01);
+  const ModeTube tube = mode_tube(from, opt);
+  const auto res = consistent_switch(from, to, vec({0, 0}), vec({0, 0}), tube);
+  REQUIRE(res.verdict == Consistency::Unknown);
+  const Explanation& e = res.explanation;
+  CHECK(e.set == DecidingSet::X_from);
+  CHECK(e.coordinate == -1);  // a facet, not one coordinate's bound
+  CHECK(e.time_lower == 0.0);
+  CHECK(e.hint == Hint::TighterBallCover);
+  CHECK(e.cover_loss == doctest::Approx(loss).epsilon(1e-3));
+  // The approximation's margin: 0.01 true, minus the cover's loss, minus the segment's enclosure.
+  CHECK(e.margin < 0.01 - loss + 1e-9);
+  // The hint is right: with 16 generators (loss 1/cos(π/32) − 1 = 0.0048 < 0.01; max_order 16
+  // keeps Y0's order max_order / 2 = 8, so they are not reduced) the pair is proven.
+  opt.ball_generators = 16;
+  opt.max_order = 16;
+  const ModeTube fine = mode_tube(from, opt);
+  const auto fr = consistent_switch(from, to, vec({0, 0}), vec({0, 0}), fine);
+  INFO(describe(fr.explanation));
+  CHECK(fr.verdict == Consistency::Consistent);
+}
