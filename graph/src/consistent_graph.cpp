@@ -64,7 +64,11 @@ double ConsistentGraph::edge_density() const {
 std::string ConsistentGraph::submode_name(std::size_t submode) const {
   const Transition& t = transitions.at(submode / 2);
   const std::string& owner = modes[submode % 2 == 0 ? t.from : t.to];
-  return fmt::format("{}^{}-{}{}", owner, modes[t.from], modes[t.to], t.origin == Origin::ProductCover ? "*" : "");
+  // A self-transition's two copies live in the same mode with the same superscript: the entry
+  // copy is primed (as Fig. 6 primes it), so every submode has its own name.
+  const bool primed = submode % 2 == 1 && t.from == t.to;
+  return fmt::format("{}^{}-{}{}{}", owner, modes[t.from], modes[t.to], t.origin == Origin::ProductCover ? "*" : "",
+                     primed ? "'" : "");
 }
 
 std::uint32_t ConsistentGraph::submode_mode(std::size_t submode) const {

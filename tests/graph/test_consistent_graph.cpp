@@ -145,9 +145,9 @@ TEST_CASE("product cover (beyond the paper) turns a non-product R^ij into its ow
   REQUIRE(t != nullptr);
   CHECK(t->origin == Origin::ProductCover);
   CHECK(t->from_refs.upper()(0) == 0.4);
-  // B^A-B ([0,1]) now links to the cover's exit (R = [0, 0.4]) and the cover's entry ([0.2,0.6]) to B^B-D.
+  // B^A-B ([0,1]) now links to the cover's exit B^B-B* (R = [0, 0.4]) and the cover's entry B^B-B*' ([0.2,0.6]) to B^B-D.
   CHECK(has_link(g, "B^A-B", "B^B-B*"));
-  CHECK(has_link(g, "B^B-B*", "B^B-D"));
+  CHECK(has_link(g, "B^B-B*'", "B^B-D"));  // from the entry copy (primed)
 }
 
 TEST_CASE("box intersection: closed boxes may touch, open ones need an interior") {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -71,4 +72,41 @@ TEST_CASE("graph JSON: every transition and rejection carries its explanation") 
       CHECK(x["explanation"]["margin"].get<double>() == built.graph.rejection(0, 1)->explanation.margin);
     }
   CHECK(found);
+}
+
+TEST_CASE("exports: a self-transition's exit and entry submodes have distinct names in JSON and DOT") {
+  const ModeLibrary lib = load_library(source_dir / "examples/three-modes.toml");
+  const BuiltGraph built = build_graph(lib);
+  const ConsistentGraph& g = built.graph;
+  const Transition* self = g.transition(1, 1);  // cruise -> cruise
+  REQUIRE(self != nullptr);
+  const auto t = static_cast<std::size_t>(self - g.transitions.data());
+  CHECK(g.submode_name(2 * t) == "cruise^cruise-cruise");
+  CHECK(g.submode_name(2 * t + 1) == "cruise^cruise-cruise'");
+  // Other transitions keep the paper's names, unprimed.
+  const Transition* hc = g.transition(0, 1);
+  REQUIRE(hc != nullptr);
+  const auto u = static_cast<std::size_t>(hc - g.transitions.data());
+  CHECK(g.submode_name(2 * u + 1) == "cruise^hold-cruise");
+  // JSON: every submode name once; every link names submodes that exist, each exactly once.
+  const auto j = nlohmann::json::parse(graph_json(g));
+  std::set<std::string> names;
+  for (const auto& s : j["submodes"]) CHECK(names.insert(s["name"].get<std::string>()).second);
+  CHECK(names.size() == g.submode_count());
+  for (const auto& l : j["links"]) {
+    CHECK(names.count(l["from"].get<std::string>()) == 1);
+    CHECK(names.count(l["to"].get<std::string>()) == 1);
+  }
+  for (const auto& x : j["transitions"]) CHECK(x["exit_submode"] != x["entry_submode"]);
+  // DOT: one node statement per submode, each name once.
+  const std::string dot = graph_dot(g);
+  std::set<std::string> nodes;
+  std::size_t pos = 0;
+  while ((pos = dot.find("\n    \"", pos)) != std::string::npos) {
+    const std::size_t start = pos + 6, end = dot.find("\";\n", start);
+    const std::string line = dot.substr(start, dot.find('\n', start) - start);
+    if (end != std::string::npos && line.find("[label") == std::string::npos) CHECK(nodes.insert(dot.substr(start, end - start)).second);
+    pos = start;
+  }
+  CHECK(nodes == names);
 }

@@ -92,7 +92,8 @@ struct ConsistentGraph {
   double edge_density() const;
 
   /// "q2^q1-q2" for the submode of mode q2 entered from q1 (the paper's q_2^12); a cover piece
-  /// (origin ProductCover) gets the suffix "*".
+  /// (origin ProductCover) gets the suffix "*"; the entry copy of a self-transition q^q-q gets a
+  /// prime after that ("q^q-q'", Fig. 6's q_i^{ii}′), so that every submode has its own name.
   std::string submode_name(std::size_t submode) const;
   std::uint32_t submode_mode(std::size_t submode) const;
   /// The rejection of (i, j), or nullptr when (i, j) is a transition.
