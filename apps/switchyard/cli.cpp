@@ -164,4 +164,18 @@ void Outputs::commit() {
   }
 }
 
+std::string g6(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i));
+  return s + "]";
+}
+
+std::string g6(const Box& b) {
+  const bool o = b.boundary() == Boundary::Open;
+  std::string s;
+  for (Eigen::Index i = 0; i < b.dim(); ++i)
+    s += fmt::format("{}{}{:.6g}, {:.6g}{}", i ? " x " : "", o ? "(" : "[", b.lower()(i), b.upper()(i), o ? ")" : "]");
+  return s;
+}
+
 }  // namespace switchyard::cli

@@ -81,6 +81,11 @@ graph::ModeLibrary load(const std::string& path);
 /// Builds the graph with a progress bar.
 graph::BuiltGraph build(const graph::ModeLibrary& lib, const graph::BuildOptions& options);
 
+/// Numbers for a reader: a vector "[a, b]" and a box "[l, u] x ..." at %.6g (JSON keeps
+/// round-trip precision; these are for messages only).
+std::string g6(const Eigen::VectorXd& v);
+std::string g6(const Box& b);
+
 /// The index of the mode named by a flag; an unknown name ends with kUsage.
 std::uint32_t mode_index(const graph::ModeLibrary& lib, const std::string& name, const char* flag);
 /// A reference or state vector given on the command line (empty: none).

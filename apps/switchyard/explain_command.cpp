@@ -24,7 +24,7 @@ struct ExplainArgs {
   AnalysisFlags analysis;
 };
 
-std::string g6(const std::vector<double>& lo, const std::vector<double>& hi) {
+std::string refs6(const std::vector<double>& lo, const std::vector<double>& hi) {
   std::vector<std::string> parts;
   for (std::size_t l = 0; l < lo.size(); ++l)
     parts.push_back(lo[l] == hi[l] ? fmt::format("{:.6g}", lo[l]) : fmt::format("[{:.6g}, {:.6g}]", lo[l], hi[l]));
@@ -64,7 +64,7 @@ void print_explanation(const Out& out, const sg::ModeLibrary& lib, const sr::Exp
     out("\n");
   }
   if (!e.from_ref_lower.empty() || !e.to_ref_lower.empty())
-    out("  references:   r_i = {}, r_j = {}\n", g6(e.from_ref_lower, e.from_ref_upper), g6(e.to_ref_lower, e.to_ref_upper));
+    out("  references:   r_i = {}, r_j = {}\n", refs6(e.from_ref_lower, e.from_ref_upper), refs6(e.to_ref_lower, e.to_ref_upper));
   if (std::isinf(e.time_lower))
     out("  time:         forever (the equilibrium's trajectory with w = 0)\n");
   else if (!std::isnan(e.time_lower))
@@ -115,8 +115,8 @@ int run_explain(const ExplainArgs& a) {
     } catch (const std::invalid_argument& ex) {
       throw ExitWith{kBadReference, ex.what()};
     }
-    out("({}, {}) at r_{} = {}, r_{} = {}: {}\n", mi.name, mj.name, mi.name, sg::format_vector(*ri), mj.name,
-        sg::format_vector(*rj), sr::to_string(r.verdict));
+    out("({}, {}) at r_{} = {}, r_{} = {}: {}\n", mi.name, mj.name, mi.name, g6(*ri), mj.name,
+        g6(*rj), sr::to_string(r.verdict));
     if (r.verdict == sr::Consistency::Consistent)
       out("  entry time:   [{:.6g}, {:.6g}] s\n", r.entry_lower, r.entry_upper);
     out("  reason:       {}\n", r.reason);
@@ -132,7 +132,7 @@ int run_explain(const ExplainArgs& a) {
     out("({}, {}) over R_{} x R_{}: {}, R^ij {}\n", mi.name, mj.name, mi.name, mj.name, sr::to_string(pa.verdict),
         sr::to_string(pa.shape));
     if (pa.from_refs && pa.to_refs)
-      out("  R^ij:         {} x {}, entry time [{:.6g}, {:.6g}] s\n", sg::format_box(*pa.from_refs), sg::format_box(*pa.to_refs),
+      out("  R^ij:         {} x {}, entry time [{:.6g}, {:.6g}] s\n", g6(*pa.from_refs), g6(*pa.to_refs),
           pa.entry_lower, pa.entry_upper);
     out("  reason:       {}\n", pa.reason);
     e = pa.explanation;

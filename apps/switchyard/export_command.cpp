@@ -115,7 +115,7 @@ void verify_plan(const sg::ConsistentGraph& graph, const sg::ModeLibrary& lib, s
     }
     if (!found) {
       throw ExitWith{kUsage, fmt::format("--plan: switch {} ({} -> {} at r = {}, {}) is not a proven transition of the library's graph",
-                                         k, lib.modes[w.from].name, lib.modes[w.to].name, sg::format_vector(ri), sg::format_vector(rj))};
+                                         k, lib.modes[w.from].name, lib.modes[w.to].name, g6(ri), g6(rj))};
     }
     const sg::Transition& x = graph.transitions[*found];
     w.transition = static_cast<std::uint32_t>(*found);

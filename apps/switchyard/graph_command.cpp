@@ -5,6 +5,7 @@
 namespace switchyard::cli {
 
 namespace sg = switchyard::graph;
+namespace sr = switchyard::reach;
 
 namespace {
 
@@ -26,11 +27,14 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
   out("time: tubes {:.3f} s, pairs {:.3f} s, Algorithm 1 graph {:.3f} s\n", b.timings.tubes, b.timings.pairs, b.timings.graph);
   if (!verbose) return;
   for (const auto& x : g.transitions) {
-    out("  {0} -> {1}: R_{0}^({0},{1}) = {2}, R_{1}^({0},{1}) = {3}, entry in [{4:.4g}, {5:.4g}] s{6}\n", g.modes[x.from], g.modes[x.to],
-        sg::format_box(x.from_refs), sg::format_box(x.to_refs), x.entry_lower, x.entry_upper,
+    out("  {0} -> {1}: R_{0}^({0},{1}) = {2}, R_{1}^({0},{1}) = {3}, entry in [{4:.6g}, {5:.6g}] s{6}\n", g.modes[x.from], g.modes[x.to],
+        g6(x.from_refs), g6(x.to_refs), x.entry_lower, x.entry_upper,
         x.origin == sg::Origin::ProductCover ? " [product cover]" : "");
   }
-  for (const auto& r : g.rejected) out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], sg::to_string(r.kind), r.reason);
+  for (const auto& r : g.rejected) {
+    out("  {} -/-> {} ({}): {}\n", g.modes[r.from], g.modes[r.to], sg::to_string(r.kind), r.reason);
+    if (r.explanation.set != sr::DecidingSet::None) out("      explanation: {}\n", sr::describe(r.explanation));
+  }
 }
 
 struct GraphArgs {

@@ -3,8 +3,12 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
 #include <random>
 #include <tuple>
+#include <variant>
 
 #include <tbb/parallel_for.h>
 
@@ -18,7 +22,7 @@ namespace sr = switchyard::reach;
 namespace {
 
 struct PlanArgs {
-  std::string library, from, to, cost = "switches";
+  std::string library, from, to, cost = "switches", disturbance = "none";
   std::optional<std::string> json, csv;
   std::vector<double> from_ref, to_ref, x0;
   int samples = 0;
@@ -73,9 +77,9 @@ void print_plan(const Out& out, const sg::ConsistentGraph& g, const sg::PlanResu
   for (auto s : p.submodes) subs.push_back(g.submode_name(s));
   out("sequence: {} ({} switch{})\n", fmt::join(seq, " -> "), p.switches.size(), p.switches.size() == 1 ? "" : "es");
   if (!subs.empty()) out("submodes: {}\n", fmt::join(subs, " "));
-  for (const auto& s : p.steps) out("  r_{} = {}  (allowed: {})\n", g.modes[s.mode], sg::format_vector(s.reference), sg::format_box(s.allowed));
+  for (const auto& s : p.steps) out("  r_{} = {}  (allowed: {})\n", g.modes[s.mode], g6(s.reference), g6(s.allowed));
   for (const auto& s : p.switches) out("  switch {} -> {} when {}\n", g.modes[s.from], g.modes[s.to], s.condition);
-  if (!p.switches.empty()) out("guaranteed time bound: {:.4g} s\n", p.time_bound);
+  if (!p.switches.empty()) out("guaranteed time bound: {:.6g} s\n", p.time_bound);
 }
 
 int status_code(const sg::PlanResult& res) {
@@ -115,16 +119,87 @@ int run_plan(const PlanArgs& a) {
   return status_code(p.result);
 }
 
+/// The default start: each block of S_i(r) at 90 % of its extent from its centre in the
+/// direction of its last coordinate (+), a stated point of S_i that is not the equilibrium
+/// (the centre, used when a block is an H-polytope or the point is not proven inside).
+Eigen::VectorXd default_start(const sr::SetpointMode& m, const Eigen::VectorXd& r) {
+  const Eigen::VectorXd centre = sg::sample_initial_state(m, r, nullptr);
+  Eigen::VectorXd x = centre;
+  for (const auto& b : m.initial_base.blocks()) {
+    const Eigen::Index c = b.coords.back();
+    const auto l = static_cast<Eigen::Index>(b.coords.size()) - 1;
+    double reach = 0.0;
+    if (const auto* box = std::get_if<Box>(&b.set)) {
+      if (std::isfinite(box->upper()(l)) && std::isfinite(box->lower()(l))) reach = 0.5 * (box->upper()(l) - box->lower()(l));
+    } else if (const auto* ball = std::get_if<Ball>(&b.set)) {
+      reach = ball->radius();
+    } else if (const auto* z = std::get_if<Zonotope>(&b.set)) {
+      reach = z->generators().row(l).cwiseAbs().sum();
+    }
+    x(c) += 0.9 * reach;
+  }
+  return sg::in_initial_set(m, r, x) ? x : centre;
+}
+
+/// w(t) for the runs: none (w = 0), random (seeded, a point of the stage mode's current
+/// disturbance piece, constant on 0.1 s intervals), or one corner of it (generator signs
+/// `corner`, bit g = sign of generator g). The piece is the one at the time since the stage
+/// began (the first time its field is evaluated: the stage's start).
+struct DisturbanceModel {
+  std::string kind;  // none | random | corner
+  std::uint64_t seed = 1;
+  std::uint64_t corner = 0;
+  std::function<Eigen::VectorXd(std::size_t, double)> make(const sg::ModeLibrary& lib, const sg::Plan& plan) const {
+    if (kind == "none") return {};
+    auto start = std::make_shared<std::vector<double>>(plan.steps.size(), std::numeric_limits<double>::quiet_NaN());
+    std::vector<const sr::SetpointMode*> modes;
+    for (const auto& s : plan.steps) modes.push_back(&lib.modes[s.mode]);
+    return [modes, start, kind = kind, seed = seed, corner = corner](std::size_t k, double t) -> Eigen::VectorXd {
+      const sr::SetpointMode& m = *modes[k];
+      const auto p = m.dynamics.B.cols();
+      if (m.dynamics.disturbance.empty()) return Eigen::VectorXd::Zero(p);
+      double& t0 = (*start)[k];
+      if (std::isnan(t0) || t < t0) t0 = t;
+      const double local = t - t0;
+      const sr::DisturbancePiece* piece = &m.dynamics.disturbance.back();
+      for (const auto& d : m.dynamics.disturbance)
+        if (local < d.until) {
+          piece = &d;
+          break;
+        }
+      const Eigen::Index g = piece->set.num_generators();
+      Eigen::VectorXd u(g);
+      if (kind == "corner") {
+        for (Eigen::Index j = 0; j < g; ++j) u(j) = (corner >> (j % 64)) & 1U ? 1.0 : -1.0;
+      } else {
+        const auto bucket = static_cast<std::uint64_t>(std::floor(local / 0.1));
+        std::mt19937_64 rng(seed ^ (0x9E3779B97F4A7C15ULL * (k + 1)) ^ (bucket * 0xBF58476D1CE4E5B9ULL));
+        std::uniform_real_distribution<double> U(-1.0, 1.0);
+        for (Eigen::Index j = 0; j < g; ++j) u(j) = U(rng);
+      }
+      return piece->set.center() + piece->set.generators() * u;
+    };
+  }
+};
+
+/// The most generators of any disturbance piece of the plan's modes (the corners' sign bits).
+Eigen::Index max_generators(const sg::ModeLibrary& lib, const sg::Plan& plan) {
+  Eigen::Index g = 0;
+  for (const auto& s : plan.steps)
+    for (const auto& d : lib.modes[s.mode].dynamics.disturbance) g = std::max(g, d.set.num_generators());
+  return g;
+}
+
 Eigen::VectorXd start_state(const Planned& p, const PlanArgs& a) {
   const sg::Plan& plan = *p.result.plan;
   const sr::SetpointMode& start = p.lib.modes[p.request.from];
   const Eigen::VectorXd& r = plan.steps.front().reference;
-  if (a.x0.empty()) return sg::sample_initial_state(start, r, nullptr);
+  if (a.x0.empty()) return default_start(start, r);
   Eigen::VectorXd x0 = *as_vector(a.x0);
   if (x0.size() != start.state_dim()) throw ExitWith{kUsage, fmt::format("--x0: expected {} numbers, found {}", start.state_dim(), x0.size())};
   if (!sg::in_initial_set(start, r, x0)) {
-    throw ExitWith{kBadReference, fmt::format("--x0 {} is not in S_{}({}); the guarantee starts there", sg::format_vector(x0), start.name,
-                                              sg::format_vector(r))};
+    throw ExitWith{kBadReference, fmt::format("--x0 {} is not in S_{}({}); the guarantee starts there", g6(x0), start.name,
+                                              g6(r))};
   }
   return x0;
 }
@@ -150,14 +225,48 @@ int run_simulate(const PlanArgs& a) {
   if (p.result.status != sg::PlanStatus::Found) return status_code(p.result);
   const sg::Plan& plan = *p.result.plan;
   const Eigen::VectorXd x0 = start_state(p, a);
+  const sr::SetpointMode& first = p.lib.modes[p.request.from];
+  const Eigen::VectorXd& r0 = plan.steps.front().reference;
+  out("x0 = {} ({})\n", g6(x0),
+      a.x0.empty() ? fmt::format("default: S_{}({})'s blocks at 90 % of their extent along their last coordinate; the "
+                                 "equilibrium is {}", first.name, g6(r0), g6(first.equilibrium(r0)))
+                   : std::string("given by --x0"));
   sg::ExecuteOptions eo;
+  DisturbanceModel dm{a.disturbance == "corners" ? "corner" : a.disturbance, a.seed, 0};
+  const Eigen::Index gens = max_generators(p.lib, plan);
+  // corners: every sign pattern of the generators (at most 2^10 of them; beyond, 1024 seeded ones).
+  std::vector<std::uint64_t> patterns{0};
+  if (dm.kind == "corner") {
+    patterns.clear();
+    if (gens <= 10) {
+      for (std::uint64_t c = 0; c < (std::uint64_t{1} << gens); ++c) patterns.push_back(c);
+    } else {
+      std::mt19937_64 rng(a.seed);
+      for (int c = 0; c < 1024; ++c) patterns.push_back(rng());
+    }
+  }
+  dm.corner = patterns.front();
+  eo.disturbance = dm.make(p.lib, plan);
   const sr::SimulationResult run0 = sg::execute_plan(p.lib, plan, x0, eo);
-  out("run from x0 = {}: {} ({})\n", sg::format_vector(x0), run0.completed ? "completed" : "FAILED", run0.message);
+  out("run from x0: {} ({})\n", run0.completed ? "completed" : "FAILED", run0.message);
   for (std::size_t k = 0; k < run0.switch_times.size(); ++k) {
-    out("  switch {} -> {} at t = {:.4f} s\n", p.lib.modes[plan.steps[k].mode].name, p.lib.modes[plan.steps[k + 1].mode].name,
+    out("  switch {} -> {} at t = {:.6g} s\n", p.lib.modes[plan.steps[k].mode].name, p.lib.modes[plan.steps[k + 1].mode].name,
         run0.switch_times[k]);
   }
   bool ok = run0.completed;
+  if (patterns.size() > 1) {
+    int good = 0;
+    eo.simulation.record = false;
+    for (std::uint64_t c : patterns) {
+      dm.corner = c;
+      eo.disturbance = dm.make(p.lib, plan);
+      good += sg::execute_plan(p.lib, plan, x0, eo).completed ? 1 : 0;
+    }
+    out("{} of {} disturbance corners (sign patterns of W's generators) completed the plan from x0\n", good, patterns.size());
+    ok = ok && good == static_cast<int>(patterns.size());
+    dm.corner = patterns.front();
+    eo.disturbance = dm.make(p.lib, plan);
+  }
   if (a.samples > 0) {
     const sr::SetpointMode& start = p.lib.modes[p.request.from];
     std::vector<Eigen::VectorXd> xs;
@@ -171,6 +280,12 @@ int run_simulate(const PlanArgs& a) {
     out("{} of {} random initial states completed the plan\n", good.load(), a.samples);
     ok = ok && good.load() == a.samples;
   }
+  out("checked: every stage's X_i along the whole run (the last stage for {:.6g} s after its entry), switching when the "
+      "supervisor's guard proves entry into the next S_j; disturbance {}\n",
+      eo.simulation.final_dwell,
+      dm.kind == "none" ? std::string("w = 0")
+      : dm.kind == "random" ? fmt::format("random in W (seed {}, constant on 0.1 s intervals, the piece of the stage's time)", a.seed)
+                            : fmt::format("at the corners of W (the first pattern for the recorded run; {} patterns)", patterns.size()));
   Outputs::write(csv, csv != nullptr ? trajectory_csv(p.lib, plan, run0) : std::string());
   outputs.commit();
   return ok ? kOk : kRunFailed;
@@ -190,9 +305,12 @@ Command add_simulate_command(CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "plan, then run the plan on the modes' closed-loop error dynamics (reach::simulate)");
   add_plan_options(cmd, *a);
-  cmd->add_option("--x0", a->x0, "initial state, comma separated (default: the centre of S_from(r_from))")->delimiter(',')->check(kFinite);
+  cmd->add_option("--x0", a->x0, "initial state, comma separated (default: S_from(r_from)'s blocks at 90 % of their extent along their last coordinate, not the equilibrium)")->delimiter(',')->check(kFinite);
   cmd->add_option("--samples", a->samples, "also run this many random initial states of S_from(r_from)")->check(CLI::Range(0, 1000000));
-  cmd->add_option("--seed", a->seed, "seed of the random initial states");
+  cmd->add_option("--seed", a->seed, "seed of the random initial states and of the random disturbance");
+  cmd->add_option("--disturbance", a->disturbance,
+                  "w(t) in the runs: none (w = 0), random (seeded, within W), corners (every sign pattern of W's generators)")
+      ->check(CLI::IsMember({"none", "random", "corners"}));
   cmd->add_option("--csv", a->csv, "write the trajectory from x0 (t, stage, mode, x...) to FILE ('-': stdout)");
   return {cmd, [a] { return run_simulate(*a); }};
 }

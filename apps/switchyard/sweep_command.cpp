@@ -97,7 +97,7 @@ int run_sweep(const SweepArgs& a) {
       sr::to_string(sr::Consistency::Consistent), nn, sr::to_string(sr::Consistency::NotConsistent), nu,
       sr::to_string(sr::Consistency::Unknown));
   out("analyse_pair: R^ij is {}{}: {}\n", sr::to_string(pa.shape),
-      pa.from_refs && pa.to_refs ? fmt::format(" ({} x {})", sg::format_box(*pa.from_refs), sg::format_box(*pa.to_refs)) : std::string(),
+      pa.from_refs && pa.to_refs ? fmt::format(" ({} x {})", g6(*pa.from_refs), g6(*pa.to_refs)) : std::string(),
       pa.reason);
   Outputs::write(csv_out, csv_out != nullptr ? csv : std::string());
   outputs.commit();

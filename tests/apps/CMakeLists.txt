@@ -90,3 +90,15 @@ cli_test(explain_point "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast
 cli_test(explain_bad_reference "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast\;--from-ref=5\;--to-ref=3\;--json\;${OUT}/explain-bad.json"
   -DCODE=5 "-DSTDERR=outside R_cruise" -DNOFILE=${OUT}/explain-bad.json)
 cli_test(explain_half_pair "-DARGS=${SY}\;explain\;${EX}\;--from\;cruise\;--to\;fast\;--from-ref=2" -DCODE=2 "-DSTDERR=give both")
+
+# simulate: the default start is a stated point of S_from that is not the equilibrium; random
+# and corner disturbances inside W; it says what it checked.
+cli_test(simulate_default_start "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--from-ref=3" -DCODE=0
+  "-DSTDOUT=x0 = [3, 3.6] (default: S_hold([3])'s blocks at 90 % of their extent along their last coordinate; the equilibrium is [3, 0])")
+cli_test(simulate_random_w "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--from-ref=3\;--disturbance\;random\;--seed\;7\;--samples\;50"
+  -DCODE=0 "-DSTDOUT=50 of 50 random initial states completed the plan")
+cli_test(simulate_corners_w "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--from-ref=3\;--disturbance\;corners" -DCODE=0
+  "-DSTDOUT=2 of 2 disturbance corners (sign patterns of W's generators) completed the plan from x0")
+cli_test(simulate_says_checked "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--from-ref=3" -DCODE=0
+  "-DSTDOUT=checked: every stage's X_i along the whole run (the last stage for 10 s after its entry)")
+cli_test(simulate_bad_disturbance "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--disturbance\;gusty" -DCODE=2)
