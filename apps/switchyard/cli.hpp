@@ -93,6 +93,10 @@ graph::ResultStore open_store(const std::string& path, const std::vector<std::st
 /// Builds the graph through the store with a progress bar; store errors end with kBadStore.
 graph::StoredBuild build_with_store(const graph::ModeLibrary& lib, const graph::BuildOptions& options, graph::ResultStore& store,
                                     const std::string& library_path);
+/// Numbers for a reader: a vector "[a, b]" and a box "[l, u] x ..." at %.6g (JSON keeps
+/// round-trip precision; these are for messages only).
+std::string g6(const Eigen::VectorXd& v);
+std::string g6(const Box& b);
 
 /// The index of the mode named by a flag; an unknown name ends with kUsage.
 std::uint32_t mode_index(const graph::ModeLibrary& lib, const std::string& name, const char* flag);
@@ -140,5 +144,6 @@ Command add_paper_command(CLI::App& app);
 Command add_export_command(CLI::App& app);
 Command add_plot_command(CLI::App& app);
 Command add_store_command(CLI::App& app);
+Command add_explain_command(CLI::App& app);
 
 }  // namespace switchyard::cli

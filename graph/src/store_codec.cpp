@@ -302,8 +302,53 @@ std::string settings_canonical_bytes(const BuildOptions& options, std::string_vi
   return w.take();
 }
 
+namespace {
+
+void write_std_vector(Writer& w, const std::vector<double>& v) { w.doubles(v.data(), v.size()); }
+
+std::vector<double> read_std_vector(Reader& r) {
+  const Eigen::VectorXd v = r.vec();
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+void write_explanation(Writer& w, const reach::Explanation& e, const TextMap& text) {
+  w.u8(static_cast<std::uint8_t>(e.set));
+  w.text(text(e.inequality));
+  w.i64(e.coordinate);
+  w.i64(e.face);
+  for (const auto* v : {&e.from_ref_lower, &e.from_ref_upper, &e.to_ref_lower, &e.to_ref_upper}) write_std_vector(w, *v);
+  w.f64(e.time_lower);
+  w.f64(e.time_upper);
+  w.f64(e.margin);
+  w.f64(e.cover_loss);
+  w.u8(static_cast<std::uint8_t>(e.hint));
+}
+
+reach::Explanation read_explanation(Reader& r, const TextMap& text) {
+  reach::Explanation e;
+  const std::uint8_t set = r.u8();
+  if (set > static_cast<std::uint8_t>(reach::DecidingSet::Horizon)) r.fail("an unknown deciding set");
+  e.set = static_cast<reach::DecidingSet>(set);
+  e.inequality = text(r.text());
+  const std::int64_t coordinate = r.i64(), face = r.i64();
+  if (coordinate < -1 || coordinate > (1 << 20) || face < -1 || face > (1 << 30)) r.fail("an index out of range");
+  e.coordinate = static_cast<int>(coordinate);
+  e.face = static_cast<int>(face);
+  for (auto* v : {&e.from_ref_lower, &e.from_ref_upper, &e.to_ref_lower, &e.to_ref_upper}) *v = read_std_vector(r);
+  e.time_lower = r.f64();
+  e.time_upper = r.f64();
+  e.margin = r.f64();
+  e.cover_loss = r.f64();
+  const std::uint8_t hint = r.u8();
+  if (hint > static_cast<std::uint8_t>(reach::Hint::SplitStates)) r.fail("an unknown hint");
+  e.hint = static_cast<reach::Hint>(hint);
+  return e;
+}
+
+}  // namespace
+
 std::string encode_pair_analysis(const reach::PairAnalysis& p, const TextMap& text) {
-  Writer w("swpair1");
+  Writer w("swpair2");
   w.u8(static_cast<std::uint8_t>(p.verdict));
   w.u8(static_cast<std::uint8_t>(p.shape));
   for (const std::optional<Box>* b : {&p.from_refs, &p.to_refs}) {
@@ -321,11 +366,12 @@ std::string encode_pair_analysis(const reach::PairAnalysis& p, const TextMap& te
   w.text(text(p.reason));
   w.u8(p.witness ? 1 : 0);
   if (p.witness) w.vec(*p.witness);
+  write_explanation(w, p.explanation, text);
   return w.take();
 }
 
 reach::PairAnalysis decode_pair_analysis(std::string_view bytes, const TextMap& text) {
-  Reader r(bytes, "swpair1", "pair analysis");
+  Reader r(bytes, "swpair2", "pair analysis");
   reach::PairAnalysis p;
   const std::uint8_t verdict = r.u8(), shape = r.u8();
   if (verdict > static_cast<std::uint8_t>(reach::Consistency::Unknown)) r.fail("an unknown verdict");
@@ -344,6 +390,7 @@ reach::PairAnalysis decode_pair_analysis(std::string_view bytes, const TextMap& 
   p.inside_at_t_star = r.flag() != 0;
   p.reason = text(r.text());
   p.witness = r.optional_vec();
+  p.explanation = read_explanation(r, text);
   r.end();
   return p;
 }

@@ -34,6 +34,7 @@ struct Transition {
   double entry_upper = 0;  ///< every state of S_i(r_i) has entered S_j(r_j) by this time (t*)
   Origin origin = Origin::Paper;
   std::string how;         ///< reach's explanation
+  reach::Explanation explanation;  ///< the inequality that limits it (reach::PairAnalysis::explanation)
 };
 
 /// Why the ordered pair (i, j) is not a transition.
@@ -53,6 +54,7 @@ struct Rejection {
   RejectionKind kind = RejectionKind::Unknown;
   std::string reason;
   std::optional<Eigen::VectorXd> witness;  ///< a failing initial state, when reach found one
+  reach::Explanation explanation;          ///< the inequality that decided it (reach::PairAnalysis::explanation)
 };
 
 /// Options of consistent_graph.
@@ -90,7 +92,8 @@ struct ConsistentGraph {
   double edge_density() const;
 
   /// "q2^q1-q2" for the submode of mode q2 entered from q1 (the paper's q_2^12); a cover piece
-  /// (origin ProductCover) gets the suffix "*".
+  /// (origin ProductCover) gets the suffix "*"; the entry copy of a self-transition q^q-q gets a
+  /// prime after that ("q^q-q'", Fig. 6's q_i^{ii}′), so that every submode has its own name.
   std::string submode_name(std::size_t submode) const;
   std::uint32_t submode_mode(std::size_t submode) const;
   /// The rejection of (i, j), or nullptr when (i, j) is a transition.

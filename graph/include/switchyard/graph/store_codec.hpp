@@ -26,7 +26,7 @@ class StoreFormatError : public std::runtime_error {
 
 /// Version of the value encodings below; part of the settings key, so that results written
 /// in another encoding are never read (bump it whenever an encoding changes).
-inline constexpr std::uint32_t kResultFormatVersion = 1;
+inline constexpr std::uint32_t kResultFormatVersion = 2;  // 2: pair analyses carry their explanation
 
 /// 64-bit hash of bytes (MurmurHash64A). For the store's hash index and row checksums; a
 /// lookup always confirms a hit by comparing the full bytes.
