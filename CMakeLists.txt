@@ -48,10 +48,11 @@ if(SWITCHYARD_BUILD_RENDER)
   pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc libcgraph)
 endif()
 
-# --- modules: sets <- reach <- graph, sets <- render, supervisor <- graph, apps use all ---------------------------
+# --- modules: sets <- reach <- model <- graph, sets <- render, supervisor <- graph, apps use all ---------------------------
 add_subdirectory(supervisor)  # the on-line supervisor: the standard library only
 add_subdirectory(sets)
 add_subdirectory(reach)
+add_subdirectory(model)     # plant and controller -> SetpointMode (sets, reach)
 add_subdirectory(graph)
 if(SWITCHYARD_BUILD_RENDER)
   add_subdirectory(render)

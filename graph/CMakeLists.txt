@@ -1,6 +1,6 @@
 file(GLOB GRAPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 switchyard_module(graph SOURCES ${GRAPH_SOURCES}
-  PUBLIC_DEPS switchyard::reach switchyard::supervisor
+  PUBLIC_DEPS switchyard::reach switchyard::model switchyard::supervisor
   PRIVATE_DEPS TBB::tbb fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 # libFuzzer target for the loader (needs clang++): configure a separate build folder with

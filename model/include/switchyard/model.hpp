@@ -1,0 +1,7 @@
+#pragma once
+// switchyard::model: from a plant and its controller to a SetpointMode (docs/modelling.md).
+
+#include <switchyard/model/error_hull.hpp>
+#include <switchyard/model/linear_plant.hpp>
+#include <switchyard/model/plant_error.hpp>
+#include <switchyard/model/remainder_fixed_point.hpp>
