@@ -24,6 +24,18 @@ int run_check(const CheckArgs& a) {
   const sg::ModeLibrary lib = load(a.library);
   const sg::BuildOptions o = a.analysis.options(lib);
   out("{}: {} modes over [{}]: {}\n", a.library, lib.modes.size(), fmt::join(lib.states, ", "), fmt::join(lib.mode_names(), ", "));
+  // Modes given as a plant and a gain ([mode.plant]): what the loader computed.
+  for (const auto& m : lib.modes) {
+    const auto d = lib.derivations.find(m.name);
+    if (d == lib.derivations.end()) continue;
+    out("mode[{}]: computed from [mode.plant]:\n", m.name);
+    std::string_view rest = d->second;
+    while (!rest.empty()) {
+      const std::size_t nl = rest.find('\n');
+      out("  {}\n", rest.substr(0, nl));
+      rest = nl == std::string_view::npos ? std::string_view() : rest.substr(nl + 1);
+    }
+  }
   // The tubes are what `graph` computes first: a library that check accepts is one whose
   // tubes exist. Any failure here is a bug of the loader's limits, reported with the mode.
   std::vector<std::string> failures(lib.modes.size());

@@ -14,6 +14,7 @@
 
 #include <switchyard/graph/execute.hpp>
 #include <switchyard/graph/plan.hpp>
+#include <switchyard/model/linear_plant.hpp>
 #include <switchyard/reach/hurwitz.hpp>
 
 #include <cmath>
@@ -301,6 +302,46 @@ class Reader {
          fmt::format("expected \"box\", \"ball\" or \"zonotope\", found \"{}\"", type));
   }
 
+  /// Disturbance pieces (an array of tables) in R^p, in increasing order of `until`.
+  std::vector<reach::DisturbancePiece> pieces(const toml::node& wn, const std::string& wf, Index p) const {
+    std::vector<reach::DisturbancePiece> out;
+    const toml::array& wa = array(wn, wf);
+    {
+      double last = -std::numeric_limits<double>::infinity();
+      for (std::size_t q = 0; q < wa.size(); ++q) {
+        const std::string pf = fmt::format("{}[{}]", wf, q);
+        const toml::table& pt = table(wa[q], pf);
+        double until = std::numeric_limits<double>::infinity();
+        const toml::node* un = pt.get("until");
+        if (un != nullptr) until = number(*un, pf + ".until", true);
+        if (!(until > last)) fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until",
+                                  fmt::format("expected pieces in increasing order of `until`, found {} after {}", until, last));
+        if (q + 1 == wa.size() && until != std::numeric_limits<double>::infinity()) {
+          fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until",
+               "expected the last piece to last forever (omit `until` or write inf)");
+        }
+        if (q + 1 < wa.size() && !(until > 0.0 && std::isfinite(until))) {
+          fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until", "expected a finite time > 0 on every piece but the last");
+        }
+        last = until;
+        const std::string type = string(require(pt, "type", pf, "\"box\" or \"zonotope\""), pf + ".type");
+        if (type == "box") {
+          check_keys(pt, pf, {"until", "type", "lower", "upper"});
+          const Box w = box(pt, pf, p, false);
+          const Eigen::VectorXd c = (w.lower() + w.upper()) / 2.0;
+          const Eigen::VectorXd h = (w.upper() - w.lower()) / 2.0;
+          out.push_back({until, Zonotope(c, Eigen::MatrixXd(h.asDiagonal()))});
+        } else if (type == "zonotope") {
+          check_keys(pt, pf, {"until", "type", "center", "generators"});
+          out.push_back({until, zonotope(pt, pf, p)});
+        } else {
+          fail(*pt.get("type"), pf + ".type", fmt::format("expected \"box\" or \"zonotope\", found \"{}\"", type));
+        }
+      }
+    }
+    return out;
+  }
+
   Index state_index(const toml::node& n, const std::string& field, const std::vector<std::string>& states) const {
     const std::string s = string(n, field);
     for (std::size_t i = 0; i < states.size(); ++i) {
@@ -341,15 +382,61 @@ class Reader {
 
   static bool valid_name(const std::string& s) { return valid_library_name(s); }
 
+  /// [mode.plant]: the dynamics of `sets` (empty so far) from a linear plant and a gain
+  /// (model::regulator_mode); `report` receives what was computed.
+  reach::SetpointMode plant_mode(const toml::table& t, const toml::node& node, const std::string& prefix, reach::SetpointMode sets,
+                                 const AnalysisSettings& settings, std::string& report) const {
+    const std::string pp = prefix + ".plant";
+    const toml::table& pt = table(node, pp);
+    check_keys(pt, pp, {"A", "B", "K", "E", "disturbance", "feedforward"});
+    const Index n = sets.state_dim();
+    model::LinearPlant plant;
+    plant.A = matrix(require(pt, "A", pp, fmt::format("the {} x {} plant matrix of x' = A x + B u + E w", n, n)), pp + ".A", n, n);
+    plant.B = matrix(require(pt, "B", pp, fmt::format("the {} x m_u input matrix of x' = A x + B u + E w", n)), pp + ".B", n, -1);
+    const Index mu = plant.B.cols();
+    model::StateFeedback gain;
+    gain.K = matrix(require(pt, "K", pp, fmt::format("the {} x {} gain of u = u*(r) - K (x - x*(r))", mu, n)), pp + ".K", mu, n);
+    plant.E = Eigen::MatrixXd(0, 0);
+    const toml::node* en = pt.get("E");
+    if (en != nullptr) plant.E = matrix(*en, pp + ".E", n, -1);
+    if (const toml::node* wn = pt.get("disturbance")) {
+      if (en == nullptr && !array(*wn, pp + ".disturbance").empty())
+        fail(*wn, pp + ".disturbance", fmt::format("expected E (a {} x d matrix, the disturbance input) to be given with a disturbance", n));
+      plant.disturbance = pieces(*wn, pp + ".disturbance", plant.E.cols());
+    }
+    if (const toml::node* fn = pt.get("feedforward")) {
+      const std::string fp = pp + ".feedforward";
+      const toml::table& ft = table(*fn, fp);
+      check_keys(ft, fp, {"offset", "map"});
+      model::FeedForward ff{Eigen::VectorXd::Zero(mu), Eigen::MatrixXd()};
+      if (const toml::node* o = ft.get("offset")) ff.offset = vector(*o, fp + ".offset", mu, false);
+      ff.map = matrix(require(ft, "map", fp, fmt::format("the {} x {} matrix of u*(r) = offset + map r", mu, sets.reference_dim())),
+                      fp + ".map", mu, sets.reference_dim());
+      gain.feedforward = ff;
+    }
+    model::FixedPointOptions rounding;
+    rounding.tube = settings.tube;
+    try {
+      model::LinearRegulator reg = model::regulator_mode(plant, gain, sets, rounding);
+      report = std::move(reg.report);
+      return std::move(reg.mode);
+    } catch (const model::PlantError& e) {
+      const std::string& f = e.field();
+      const toml::node* at = f == "equilibrium" ? t.get("equilibrium") : f == "tracked" ? t.get("tracked") : pt.get(f);
+      const std::string field = f == "equilibrium" || f == "tracked" ? prefix + "." + f : (pt.get(f) != nullptr ? pp + "." + f : pp);
+      fail(at != nullptr ? *at : node, field, e.message());
+    }
+  }
+
   reach::SetpointMode mode(const toml::table& t, std::size_t index, const std::vector<std::string>& states,
-                           const AnalysisSettings& settings, std::string& name_out) const {
+                           const AnalysisSettings& settings, std::string& name_out, std::string& derivation_out) const {
     std::string prefix = fmt::format("mode[{}]", index);
     const toml::node& nn = require(t, "name", prefix, "the mode's name, a string of [A-Za-z0-9_]");
     const std::string name = string(nn, prefix + ".name");
     if (!valid_name(name)) fail(nn, prefix + ".name", fmt::format("expected a name of 1 to {} characters [A-Za-z0-9_], found \"{}\"", kMaxNameLength, name));
     name_out = name;
     prefix = fmt::format("mode[{}]", name);
-    check_keys(t, prefix, {"name", "description", "tracked", "references", "equilibrium", "dynamics", "initial", "constraints"});
+    check_keys(t, prefix, {"name", "description", "tracked", "references", "equilibrium", "dynamics", "plant", "initial", "constraints"});
     if (const toml::node* d = t.get("description")) (void)string(*d, prefix + ".description");
 
     const auto n = static_cast<Index>(states.size());
@@ -384,54 +471,32 @@ class Reader {
     const Eigen::MatrixXd map = matrix(require(et, "map", ep, fmt::format("the {} x {} matrix of x*(r) = offset + map r", n, m)),
                                        ep + ".map", n, m);
 
-    // dynamics
-    const std::string dp = prefix + ".dynamics";
-    const toml::table& dt = table(require(t, "dynamics", prefix, "the closed-loop error dynamics, a table with A (and B, disturbance)"), dp);
-    check_keys(dt, dp, {"A", "B", "disturbance"});
-    const toml::node& an = require(dt, "A", dp, fmt::format("the {} x {} error dynamics matrix", k, k));
-    const Eigen::MatrixXd A = matrix(an, dp + ".A", k, k);
-    if (const reach::HurwitzProof hp = reach::prove_hurwitz(A); !hp.proven()) {
-      fail(an, dp + ".A",
-           fmt::format("expected a Hurwitz matrix (every eigenvalue with negative real part); {}", reach::hurwitz_failure_message(hp)));
-    }
-    Eigen::MatrixXd B(k, 0);
-    const toml::node* bn = dt.get("B");
-    if (bn != nullptr) B = matrix(*bn, dp + ".B", k, -1);
-    std::vector<reach::DisturbancePiece> pieces;
-    if (const toml::node* wn = dt.get("disturbance")) {
-      const std::string wf = dp + ".disturbance";
-      const toml::array& wa = array(*wn, wf);
-      if (!wa.empty() && bn == nullptr) fail(*wn, wf, fmt::format("expected B (a {} x p matrix) to be given with a disturbance", k));
-      double last = -std::numeric_limits<double>::infinity();
-      for (std::size_t q = 0; q < wa.size(); ++q) {
-        const std::string pf = fmt::format("{}[{}]", wf, q);
-        const toml::table& pt = table(wa[q], pf);
-        double until = std::numeric_limits<double>::infinity();
-        const toml::node* un = pt.get("until");
-        if (un != nullptr) until = number(*un, pf + ".until", true);
-        if (!(until > last)) fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until",
-                                  fmt::format("expected pieces in increasing order of `until`, found {} after {}", until, last));
-        if (q + 1 == wa.size() && until != std::numeric_limits<double>::infinity()) {
-          fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until",
-               "expected the last piece to last forever (omit `until` or write inf)");
-        }
-        if (q + 1 < wa.size() && !(until > 0.0 && std::isfinite(until))) {
-          fail(un != nullptr ? *un : static_cast<const toml::node&>(pt), pf + ".until", "expected a finite time > 0 on every piece but the last");
-        }
-        last = until;
-        const std::string type = string(require(pt, "type", pf, "\"box\" or \"zonotope\""), pf + ".type");
-        if (type == "box") {
-          check_keys(pt, pf, {"until", "type", "lower", "upper"});
-          const Box w = box(pt, pf, B.cols(), false);
-          const Eigen::VectorXd c = (w.lower() + w.upper()) / 2.0;
-          const Eigen::VectorXd h = (w.upper() - w.lower()) / 2.0;
-          pieces.push_back({until, Zonotope(c, Eigen::MatrixXd(h.asDiagonal()))});
-        } else if (type == "zonotope") {
-          check_keys(pt, pf, {"until", "type", "center", "generators"});
-          pieces.push_back({until, zonotope(pt, pf, B.cols())});
-        } else {
-          fail(*pt.get("type"), pf + ".type", fmt::format("expected \"box\" or \"zonotope\", found \"{}\"", type));
-        }
+    // dynamics: given ([mode.dynamics]) or computed from a plant and a gain ([mode.plant])
+    const toml::node* dyn_node = t.get("dynamics");
+    const toml::node* plant_node = t.get("plant");
+    if (dyn_node != nullptr && plant_node != nullptr)
+      fail(*plant_node, prefix + ".plant", "expected either [mode.dynamics] or [mode.plant], not both");
+    if (dyn_node == nullptr && plant_node == nullptr)
+      fail(t, prefix + ".dynamics", "missing; expected the closed-loop error dynamics [mode.dynamics] (A, B, disturbance) or a plant "
+                                    "and gain [mode.plant] (A, B, K, E, disturbance)");
+    reach::ErrorDynamics dynamics;
+    if (dyn_node != nullptr) {
+      const std::string dp = prefix + ".dynamics";
+      const toml::table& dt = table(*dyn_node, dp);
+      check_keys(dt, dp, {"A", "B", "disturbance"});
+      const toml::node& an = require(dt, "A", dp, fmt::format("the {} x {} error dynamics matrix", k, k));
+      dynamics.A = matrix(an, dp + ".A", k, k);
+      if (const reach::HurwitzProof hp = reach::prove_hurwitz(dynamics.A); !hp.proven()) {
+        fail(an, dp + ".A",
+             fmt::format("expected a Hurwitz matrix (every eigenvalue with negative real part); {}", reach::hurwitz_failure_message(hp)));
+      }
+      dynamics.B = Eigen::MatrixXd(k, 0);
+      const toml::node* bn = dt.get("B");
+      if (bn != nullptr) dynamics.B = matrix(*bn, dp + ".B", k, -1);
+      if (const toml::node* wn = dt.get("disturbance")) {
+        if (bn == nullptr && !array(*wn, dp + ".disturbance").empty())
+          fail(*wn, dp + ".disturbance", fmt::format("expected B (a {} x p matrix) to be given with a disturbance", k));
+        dynamics.disturbance = pieces(*wn, dp + ".disturbance", dynamics.B.cols());
       }
     }
 
@@ -471,10 +536,11 @@ class Reader {
                              offset,
                              map,
                              tracked,
-                             reach::ErrorDynamics{A, B, std::move(pieces)},
+                             std::move(dynamics),
                              std::move(initial),
                              shift,
                              std::move(constraints)};
+    if (plant_node != nullptr) mode = plant_mode(t, *plant_node, prefix, std::move(mode), settings, derivation_out);
     try {
       validate_library_mode(mode, settings);
     } catch (const std::invalid_argument& e) {
@@ -546,13 +612,14 @@ class Reader {
     std::map<std::string, std::size_t> seen;
     for (std::size_t i = 0; i < ma.size(); ++i) {
       const toml::table& mt = table(ma[i], fmt::format("mode[{}]", i));
-      std::string name;
-      reach::SetpointMode m = mode(mt, i, lib.states, lib.analysis, name);
+      std::string name, derivation;
+      reach::SetpointMode m = mode(mt, i, lib.states, lib.analysis, name, derivation);
       if (auto it = seen.find(name); it != seen.end()) {
         fail(*mt.get("name"), fmt::format("mode[{}].name", name),
              fmt::format("expected a unique mode name, \"{}\" is already mode number {}", name, it->second + 1));
       }
       seen.emplace(name, i);
+      if (!derivation.empty()) lib.derivations.emplace(name, std::move(derivation));
       lib.modes.push_back(std::move(m));
     }
     return lib;

@@ -207,9 +207,18 @@ LinearRegulator regulator_mode(const LinearPlant& plant, const StateFeedback& ga
   out.report = fmt::format("closed loop A - BK over the tracked coordinates [{}] ({} x {}): Hurwitz proven ({}; spectral abscissa "
                            "about {:.4g})\n",
                            names, k, k, out.hurwitz.reason, out.hurwitz.abscissa_estimate);
-  out.report += fmt::format("feed-forward u*(r) = u0 + U r {}: u0 = [{}], U = {} x {}\n", gain.feedforward ? "as given" : "computed (minimum norm)",
-                            fmt::join(out.feedforward.offset.data(), out.feedforward.offset.data() + out.feedforward.offset.size(), ", "),
-                            out.feedforward.map.rows(), out.feedforward.map.cols());
+  auto matrix_text = [](const Eigen::MatrixXd& M) {
+    std::string t;
+    for (Index a = 0; a < M.rows(); ++a) {
+      std::string r;
+      for (Index b = 0; b < M.cols(); ++b) r += fmt::format("{}{:.6g}", b == 0 ? "" : ", ", M(a, b) + 0.0);  // + 0.0: no "-0"
+      t += fmt::format("{}[{}]", a == 0 ? "" : ", ", r);
+    }
+    return "[" + t + "]";
+  };
+  out.report += fmt::format("error dynamics A = (A - BK)_TT = {}\n", matrix_text(Acl));
+  out.report += fmt::format("feed-forward u*(r) = u0 + U r {}: u0 = {}, U = {}\n", gain.feedforward ? "as given" : "computed (minimum norm)",
+                            matrix_text(out.feedforward.offset.transpose()), matrix_text(out.feedforward.map));
   out.report += fmt::format("disturbance: B = E over the tracked rows ({} x {}), {} piece(s)\n", k, d, plant.disturbance.size());
   if (rows.empty()) {
     out.report += "A - BK and the equilibrium x*(r) are exact in double: no rounding term\n";

@@ -28,6 +28,8 @@ cli_test(help "-DARGS=${SY}\;--help" -DCODE=0 -DSTDOUT=Exit\ codes)
 cli_test(plan_help "-DARGS=${SY}\;plan\;--help" -DCODE=0 -DSTDOUT=--from-ref)
 cli_test(usage_error "-DARGS=${SY}\;plan\;${EX}" -DCODE=2)
 cli_test(check_example "-DARGS=${SY}\;check\;${EX}" -DCODE=0 "-DSTDOUT=3 modes")
+cli_test(check_plant_example "-DARGS=${SY}\;check\;${PROJECT_SOURCE_DIR}/examples/three-modes-plant.toml" -DCODE=0
+  "-DSTDOUT=error dynamics A = (A - BK)_TT = [[0, 1], [-1, -2]]")
 cli_test(graph_example "-DARGS=${SY}\;graph\;${EX}\;--json\;${OUT}/graph.json\;--dot\;${OUT}/graph.dot" -DCODE=0
   -DJSON=${OUT}/graph.json
   "-DJSON_CHECKS=modes.length=3\;transitions.length=5\;rejected.length=4\;submodes.length=10\;transitions.0.from=hold\;transitions.0.to=cruise\;summary.links=10")

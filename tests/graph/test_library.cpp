@@ -186,3 +186,22 @@ TEST_CASE("inputs found by the fuzz target load or fail with a LoadError") {
   }
   CHECK(count >= 3);
 }
+
+TEST_CASE("a library written as plants and gains ([mode.plant]) loads to the modes of the hand-built one, and says what it computed") {
+  ModeLibrary plant = load_library(source_dir / "examples/three-modes-plant.toml");
+  const ModeLibrary hand = load_library(source_dir / "examples/three-modes.toml");
+  REQUIRE(plant.derivations.size() == 3);
+  for (const auto& m : plant.modes) {
+    CAPTURE(m.name);
+    const std::string& d = plant.derivations.at(m.name);
+    CHECK(d.find("Hurwitz proven") != std::string::npos);
+    CHECK(d.find("exact in double") != std::string::npos);
+  }
+  CHECK(plant.derivations.at("hold").find("[[0, 1], [-1, -2]]") != std::string::npos);
+  // The same modes, bit for bit: the saved files agree once the library's own name matches.
+  plant.name = hand.name;
+  plant.description = hand.description;
+  CHECK(library_to_toml(plant) == library_to_toml(hand));
+  // Saved, the library is in error-dynamics form and loads without derivations.
+  CHECK(load_library_from_string(library_to_toml(plant), "saved.toml").derivations.empty());
+}

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,10 @@ struct ModeLibrary {
   std::vector<std::string> states;  ///< n state coordinate names
   std::vector<reach::SetpointMode> modes;
   AnalysisSettings analysis;
+  /// For the modes a file gives as a plant and a gain ([mode.plant]): mode name -> what the
+  /// loader computed (model::LinearRegulator::report), for `switchyard check`. Not written by
+  /// save_library, which writes the computed [mode.dynamics].
+  std::map<std::string, std::string> derivations;
 
   std::vector<std::string> mode_names() const;
   /// Index of the mode with this name; std::invalid_argument listing the names otherwise.
