@@ -144,7 +144,15 @@ reach::SetpointMode with_extra_disturbance(const reach::SetpointMode& base, cons
   m.dynamics.B.leftCols(p0) = base.dynamics.B;
   for (Eigen::Index c = 0; c < p1; ++c) m.dynamics.B(rows[static_cast<std::size_t>(c)], p0 + c) = 1.0;
   std::vector<reach::DisturbancePiece> own = base.dynamics.disturbance;
-  if (own.empty()) own.push_back({kInf, Zonotope(Eigen::VectorXd::Zero(p0), Eigen::MatrixXd::Zero(p0, 0))});
+  if (own.empty() && p0 == 0) {  // no disturbance of its own: the extra pieces alone
+    m.dynamics.disturbance.clear();
+    for (std::size_t q = 0; q < ends.size(); ++q) {
+      if (extra[q].size() != p1) throw std::invalid_argument("with_extra_disturbance: expected one interval per row");
+      m.dynamics.disturbance.push_back({ends[q], box_zonotope(extra[q])});
+    }
+    return m;
+  }
+  if (own.empty()) own.push_back({kInf, Zonotope(Eigen::VectorXd::Zero(p0), Eigen::MatrixXd::Zero(p0, 0))});  // w ≡ 0
   std::vector<double> merged;
   for (const auto& pc : own) merged.push_back(pc.until);
   merged.insert(merged.end(), ends.begin(), ends.end());
@@ -190,9 +198,18 @@ RemainderBound bound_remainder(const reach::SetpointMode& base, const std::vecto
                                                 out.remainders[q].size(), rows.size()));
     }
     double wmax = 0;
-    for (const auto& w : out.remainders) wmax = std::max(wmax, max_abs(w));
+    std::size_t mq = 0;
+    Eigen::Index mc = 0;
+    for (std::size_t q = 0; q < P; ++q)
+      for (Eigen::Index c = 0; c < out.remainders[q].size(); ++c) {
+        const double v = std::max(std::abs(out.remainders[q](c).lower()), std::abs(out.remainders[q](c).upper()));
+        if (!(v <= wmax)) wmax = v, mq = q, mc = c;
+      }
     if (!std::isfinite(wmax) || wmax > options.divergence_limit) {
-      why = fmt::format("the remainder bound reached {:.3g} at iteration {} (regions too large for the linearisation)", wmax, it);
+      why = fmt::format("at iteration {} the remainder of the row of {} on the piece {} reached {:.3g}: the regions grew too large "
+                        "for the linearisation{}{}",
+                        it, coord_label(base, rows[static_cast<std::size_t>(mc)]), piece_label(ends, mq), wmax,
+                        why.empty() ? "" : "; before that, ", why);
       break;
     }
     out.mode = with_extra_disturbance(base, rows, ends, out.remainders);

@@ -1,0 +1,235 @@
+#pragma once
+// A nonlinear plant under a tracking controller, turned into a mode with a sound remainder.
+//
+// The user writes the plant ẋ = f(x, u) and the controller u = k(x, r) once, as generic
+// callables templated on the scalar type S (double, ad::Dual<...>, Interval; use ad::sin and
+// ad::cos):
+//     auto f = [](const auto& x, const auto& u) { ... return std::array<S, N>{...}; };
+//     auto k = [](const auto& x, const auto& r) { ... return std::array<S, U>{...}; };
+// with x a std::array<S, N>, u a std::array<S, U> and r a std::array<S, M>. With
+// F(x, r) = f(x, k(x, r)) and the mode's equilibrium map x*(r) (which must be an equilibrium:
+// F_T(x*(r), r) = 0 on the tracked rows, up to what the remainder absorbs), the error
+// e = x_T − x*_T(r) obeys ė = A e + g(e, r) with
+//     A = ∂F_T/∂x_T at (x*(r0), r0),  r0 the centre of R_i (forward-mode AD, exact to rounding),
+//     g(e, r) = F_T(x*(r) + e, r) − A e.
+// g is enclosed over a box Ω of errors and over all of R_i by two interval forms, intersected:
+//     mean value:  g ∈ F_T(x*(r0), r0) + ([∂_e F_T](box) − A) e + [∂_r F_T](box) (r − r0),
+//     Lagrange:    g ∈ g(0, R) + ([∂_e F_T](0 × R) − A) e + ½ eᵀ [∂²_e F_T](box) e,
+//                  g(0, R) by the mean-value form in r alone,
+// box = hull(Ω ∪ {0}) × R_i, derivatives by nested forward-mode AD over outward-rounded
+// intervals. Free coordinates (not tracked) enter as the whole real line: when the tracked rows
+// depend on them the bound is infinite and the fixed point fails, naming them. The remainder
+// fixed point (remainder_fixed_point.hpp) then finds regions the tube never leaves.
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <switchyard/model/dual.hpp>
+#include <switchyard/model/plant_error.hpp>
+#include <switchyard/model/remainder_fixed_point.hpp>
+#include <switchyard/reach/hurwitz.hpp>
+#include <switchyard/reach/setpoint_mode.hpp>
+#include <switchyard/sets/interval.hpp>
+
+namespace switchyard::model {
+
+struct NonlinearRegulator {
+  reach::SetpointMode mode;           ///< with the remainder pieces (proven, or the call throws)
+  Eigen::MatrixXd jacobian;           ///< ∂F/∂x at (x*(r0), r0), n × n
+  reach::HurwitzProof hurwitz;        ///< of the tracked block A
+  RemainderBound remainder;           ///< the fixed point's evidence (regions, bounds, report)
+  std::string report;
+};
+
+namespace detail {
+
+/// The non-template part: checks the sets (R_i bounded, dynamics empty), proves A Hurwitz,
+/// picks the remainder rows from the first region, runs the fixed point, writes the report.
+/// `g_all(Ω)` encloses g over all k tracked rows.
+NonlinearRegulator finish_nonlinear(const reach::SetpointMode& sets, const Eigen::MatrixXd& jacobian,
+                                    const std::function<IntervalVector(const IntervalVector&)>& g_all,
+                                    const FixedPointOptions& options);
+void check_nonlinear_sets(const reach::SetpointMode& sets, Eigen::Index n, Eigen::Index m);
+
+/// F(x*(r) + e, r) for one scalar type: e (n) and r (m) as S; free coordinates' errors as given.
+template <int N, int U, int M, class S, class Plant, class Control>
+std::array<S, N> closed_loop(const Plant& f, const Control& k, const reach::SetpointMode& sets, const std::array<S, N>& e,
+                             const std::array<S, M>& r) {
+  std::array<S, N> x;
+  for (int i = 0; i < N; ++i) {
+    S v = e[static_cast<std::size_t>(i)] + sets.equilibrium_offset(i);
+    for (int j = 0; j < M; ++j)
+      if (sets.equilibrium_map(i, j) != 0.0) v = v + sets.equilibrium_map(i, j) * r[static_cast<std::size_t>(j)];
+    x[static_cast<std::size_t>(i)] = v;
+  }
+  const std::array<S, U> u = k(x, r);
+  return f(x, u);
+}
+
+inline Interval whole() { return Interval::whole(); }
+
+}  // namespace detail
+
+/// The mode of the nonlinear closed loop. `sets` gives everything but the dynamics (as for
+/// regulator_mode); R_i must be bounded. The remainder is enclosed on each of
+/// reference_splits^M sub-boxes of R_i and the hulls joined (cost: that many evaluations per
+/// region). Throws PlantError: "mode" for sets that do not fit
+/// (dimensions N, M; unbounded R_i; dynamics given), "K" when A is not proven Hurwitz (the
+/// controller does not stabilise the linearisation), "plant" when no remainder fixed point is
+/// found (the report names the coordinate and piece that grew) or a tracked row depends on a
+/// free coordinate.
+template <int N, int U, int M, class Plant, class Control>
+NonlinearRegulator nonlinear_regulator_mode(const Plant& f, const Control& k, const reach::SetpointMode& sets,
+                                            const FixedPointOptions& options = {}, int reference_splits = 16) {
+  detail::check_nonlinear_sets(sets, N, M);
+  if (reference_splits < 1 || std::pow(static_cast<double>(reference_splits), M) > 65536.0)
+    throw PlantError("mode", "expected reference_splits >= 1 with reference_splits^M <= 65536 sub-boxes");
+  constexpr int D = N + M;  // AD directions: every state error, then every reference
+  using D1 = ad::Dual<double, N>;
+  std::array<double, M> r0;
+  for (int j = 0; j < M; ++j)
+    r0[static_cast<std::size_t>(j)] = 0.5 * (sets.references.lower()(j) + sets.references.upper()(j));
+  // A: the Jacobian at the equilibrium of r0.
+  std::array<D1, N> e1;
+  for (int i = 0; i < N; ++i) e1[static_cast<std::size_t>(i)] = D1::variable(0.0, i);
+  std::array<D1, M> r1;
+  for (int j = 0; j < M; ++j) r1[static_cast<std::size_t>(j)] = D1(r0[static_cast<std::size_t>(j)]);
+  const std::array<D1, N> F1 = detail::closed_loop<N, U, M>(f, k, sets, e1, r1);
+  Eigen::MatrixXd J(N, N);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) J(i, j) = F1[static_cast<std::size_t>(i)].d[static_cast<std::size_t>(j)];
+
+  const auto& T = sets.tracked;
+  const auto kk = static_cast<Eigen::Index>(T.size());
+  std::vector<bool> is_tracked(N, false);
+  for (auto c : T) is_tracked[static_cast<std::size_t>(c)] = true;
+  Eigen::MatrixXd A(kk, kk);
+  for (Eigen::Index a = 0; a < kk; ++a)
+    for (Eigen::Index b = 0; b < kk; ++b) A(a, b) = J(T[static_cast<std::size_t>(a)], T[static_cast<std::size_t>(b)]);
+
+  using I = Interval;
+  using DI = ad::Dual<I, D>;
+  using DDI = ad::Dual<DI, D>;
+  // The enclosure over Ω × one sub-box [rlo, rhi] of R_i (expanded about the sub-box centre).
+  const auto g_sub = [f, k, &sets, A, T, is_tracked](const IntervalVector& omega, const std::array<double, M>& rlo,
+                                                  const std::array<double, M>& rhi) {
+    const auto nk = static_cast<Eigen::Index>(T.size());
+    std::array<I, N> ebox, e0;  // hull(Ω ∪ 0), and 0; free coordinates: the whole line
+    for (int i = 0; i < N; ++i) ebox[static_cast<std::size_t>(i)] = e0[static_cast<std::size_t>(i)] = detail::whole();
+    std::array<I, N> eom;  // Ω itself
+    for (Eigen::Index a = 0; a < nk; ++a) {
+      const auto c = static_cast<std::size_t>(T[static_cast<std::size_t>(a)]);
+      ebox[c] = hull(omega(a), I(0.0));
+      e0[c] = I(0.0);
+      eom[c] = omega(a);
+    }
+    std::array<I, M> rbox, rpt;
+    for (int j = 0; j < M; ++j) {
+      const auto sj = static_cast<std::size_t>(j);
+      rbox[sj] = I(rlo[sj], rhi[sj]);
+      rpt[sj] = I(0.5 * (rlo[sj] + rhi[sj]));  // any point of the sub-box will do
+    }
+    // First derivatives over a box (value part: the box's range).
+    auto first = [&](const std::array<I, N>& eb, const std::array<I, M>& rb) {
+      std::array<DI, N> e;
+      std::array<DI, M> r;
+      for (int i = 0; i < N; ++i)
+        e[static_cast<std::size_t>(i)] = is_tracked[static_cast<std::size_t>(i)] ? DI::variable(eb[static_cast<std::size_t>(i)], i)
+                                                                                  : DI(eb[static_cast<std::size_t>(i)], 0);
+      for (int j = 0; j < M; ++j) r[static_cast<std::size_t>(j)] = DI::variable(rb[static_cast<std::size_t>(j)], N + j);
+      return detail::closed_loop<N, U, M>(f, k, sets, e, r);
+    };
+    // Second derivatives over the box.
+    std::array<DDI, N> e2;
+    std::array<DDI, M> r2;
+    for (int i = 0; i < N; ++i) {
+      const auto si = static_cast<std::size_t>(i);
+      if (is_tracked[si]) {
+        DDI v(DI::variable(ebox[si], i), 0);
+        v.d[si] = DI(I(1.0), 0);
+        e2[si] = v;
+      } else {
+        e2[si] = DDI(DI(ebox[si], 0), 0);
+      }
+    }
+    for (int j = 0; j < M; ++j) {
+      const auto sj = static_cast<std::size_t>(N + j);
+      DDI v(DI::variable(rbox[static_cast<std::size_t>(j)], N + j), 0);
+      v.d[sj] = DI(I(1.0), 0);
+      r2[static_cast<std::size_t>(j)] = v;
+    }
+    const std::array<DI, N> Fbox = first(ebox, rbox);   // J over hull(Ω ∪ 0) × R
+    const std::array<DI, N> Fzero = first(e0, rbox);    // J over {0} × R, and ∂_r F there
+    std::array<I, M> rr0;
+    for (int j = 0; j < M; ++j) rr0[static_cast<std::size_t>(j)] = rpt[static_cast<std::size_t>(j)];
+    std::array<I, N> z = e0;
+    const std::array<I, N> Fpoint = detail::closed_loop<N, U, M>(f, k, sets, z, rr0);  // F(x*(r0), r0)
+    const std::array<DDI, N> F2 = detail::closed_loop<N, U, M>(f, k, sets, e2, r2);
+    IntervalVector out(nk);
+    for (Eigen::Index a = 0; a < nk; ++a) {
+      const auto i = static_cast<std::size_t>(T[static_cast<std::size_t>(a)]);
+      // mean value in (e, r)
+      I mv = Fpoint[i];
+      for (Eigen::Index b = 0; b < nk; ++b) {
+        const auto j = static_cast<std::size_t>(T[static_cast<std::size_t>(b)]);
+        mv += (Fbox[i].d[j] - I(A(a, b))) * eom[j];
+      }
+      I g0 = Fpoint[i];  // g(0, R) by the mean value in r
+      for (int j = 0; j < M; ++j) {
+        const I dr = rbox[static_cast<std::size_t>(j)] - rpt[static_cast<std::size_t>(j)];
+        mv += Fbox[i].d[static_cast<std::size_t>(N + j)] * dr;
+        g0 += Fzero[i].d[static_cast<std::size_t>(N + j)] * dr;
+      }
+      // Lagrange in e
+      I lag = g0;
+      for (Eigen::Index b = 0; b < nk; ++b) {
+        const auto j = static_cast<std::size_t>(T[static_cast<std::size_t>(b)]);
+        lag += (Fzero[i].d[j] - I(A(a, b))) * eom[j];
+        lag += I(0.5) * F2[i].d[j].d[j] * boost::numeric::square(eom[j]);
+        for (Eigen::Index c = b + 1; c < nk; ++c) {
+          const auto l = static_cast<std::size_t>(T[static_cast<std::size_t>(c)]);
+          lag += F2[i].d[j].d[l] * (eom[j] * eom[l]);
+        }
+      }
+      out(a) = boost::numeric::overlap(lag, mv) ? boost::numeric::intersect(lag, mv) : hull(lag, mv);
+    }
+    return out;
+  };
+  // Interval evaluation over a whole R_i suffers from dependency (x*(r) and r enter F twice and
+  // do not cancel): an equilibrium residual that is exactly 0 comes out as ±|∂_r F| |R_i|. Over
+  // `reference_splits` sub-boxes per reference coordinate the excess shrinks quadratically.
+  const auto g_all = [g_sub, &sets, reference_splits](const IntervalVector& omega) {
+    IntervalVector out;
+    std::array<int, M> idx{};
+    for (;;) {
+      std::array<double, M> lo, hi;
+      for (int j = 0; j < M; ++j) {
+        const auto sj = static_cast<std::size_t>(j);
+        const double a = sets.references.lower()(j), b = sets.references.upper()(j);
+        const double h = (b - a) / reference_splits;
+        lo[sj] = idx[sj] == 0 ? a : a + h * idx[sj];
+        hi[sj] = idx[sj] + 1 == reference_splits ? b : a + h * (idx[sj] + 1);
+        // Neighbouring sub-boxes share their end points, so the union is all of R_i.
+      }
+      const IntervalVector g = g_sub(omega, lo, hi);
+      if (out.size() == 0) {
+        out = g;
+      } else {
+        for (Eigen::Index a = 0; a < g.size(); ++a) out(a) = hull(out(a), g(a));
+      }
+      int j = 0;
+      while (j < M && ++idx[static_cast<std::size_t>(j)] == reference_splits) idx[static_cast<std::size_t>(j++)] = 0;
+      if (j == M) break;
+    }
+    return out;
+  };
+  return detail::finish_nonlinear(sets, J, g_all, options);
+}
+
+}  // namespace switchyard::model
