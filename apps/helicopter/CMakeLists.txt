@@ -8,7 +8,7 @@ target_include_directories(switchyard_helicopter PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_compile_features(switchyard_helicopter PUBLIC cxx_std_20)
 target_link_libraries(switchyard_helicopter PUBLIC switchyard::sets Boost::headers
   PRIVATE switchyard_flags TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
-foreach(dep reach graph)
+foreach(dep reach model graph)
   if(TARGET switchyard_${dep})
     target_link_libraries(switchyard_helicopter PUBLIC switchyard::${dep})
   endif()

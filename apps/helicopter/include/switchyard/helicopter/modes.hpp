@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <switchyard/helicopter/controller.hpp>
+#include <switchyard/model/error_hull.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/sets/interval.hpp>
@@ -81,7 +82,7 @@ std::vector<HelicopterMode> build_modes(const Design& design = {}, const Remaind
                                         const PaperSets& sets = {}, const Parameters& params = {});
 
 /// Interval hull of the errors e = x_T - x*_T(r) on segment k of the tube, over every r in
-/// the mode's reference box (tracked coordinates).
-IntervalVector error_hull(const reach::SetpointMode& mode, const reach::ModeTube& tube, std::size_t segment);
+/// the mode's reference box (tracked coordinates): the model module's.
+using model::error_hull;
 
 }  // namespace switchyard::helicopter
