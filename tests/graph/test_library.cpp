@@ -205,3 +205,23 @@ TEST_CASE("a library written as plants and gains ([mode.plant]) loads to the mod
   // Saved, the library is in error-dynamics form and loads without derivations.
   CHECK(load_library_from_string(library_to_toml(plant), "saved.toml").derivations.empty());
 }
+
+TEST_CASE("[mode.plant] with a gain that is inexact in double: the loader bounds the rounding and reports it") {
+  std::ifstream in(source_dir / "examples/three-modes-plant.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  // cruise: B = 3, K = 0.1: 3 * 0.1 rounds, so A - BK = -0.30000000000000004 is not exact.
+  const std::string from = "B = [[0.0], [1.0]]\nK = [[0.0, 1.0]]";
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), "B = [[0.0], [3.0]]\nK = [[0.0, 0.1]]");
+  const ModeLibrary lib = load_library_from_string(text, "inexact.toml");
+  const std::string& d = lib.derivations.at("cruise");
+  CHECK(d.find("rounding: A - BK inexact in double") != std::string::npos);
+  CHECK(d.find("remainder fixed point after") != std::string::npos);
+  const auto& cruise = lib.modes[lib.index_of("cruise")];
+  CHECK(cruise.dynamics.B.cols() == 2);  // the plant's w and the rounding
+  // The saved library keeps the rounding column and loads back the same.
+  CHECK(library_to_toml(load_library_from_string(library_to_toml(lib), "saved.toml")) == library_to_toml(lib));
+}
