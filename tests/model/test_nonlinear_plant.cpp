@@ -198,3 +198,55 @@ TEST_CASE("nonlinear_regulator_mode: failures name what is wrong") {
   CHECK(big.find("the remainder of the row of x on the piece") != std::string::npos);
   CHECK(big.find("the error x on the piece") != std::string::npos);
 }
+
+TEST_CASE("nonlinear_regulator_mode: a free coordinate (the position of a velocity mode) enters as the whole line; feeding it back fails clearly") {
+  // p' = v, v' = −0.1 v² + u (quadratic drag), held at v = r by u = 0.1 r² − 2 (v − r).
+  const auto drag = [](const auto& x, const auto& u) {
+    using S = std::decay_t<decltype(x[0])>;
+    return std::array<S, 2>{x[1], -(0.1 * (x[1] * x[1])) + u[0]};
+  };
+  const auto cruise = [](const auto& x, const auto& r) {
+    using S = std::decay_t<decltype(x[0])>;
+    return std::array<S, 1>{S(0.1 * (r[0] * r[0])) - 2.0 * (x[1] - r[0])};
+  };
+  sr::SetpointMode m{.name = "cruise",
+                     .state_names = {"p", "v"},
+                     .references = Box(Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 3.0)),
+                     .equilibrium_offset = Eigen::VectorXd::Zero(2),
+                     .equilibrium_map = (Eigen::MatrixXd(2, 1) << 0, 1).finished(),
+                     .tracked = {1},
+                     .dynamics = {},
+                     .initial_base = ProductSet(2),
+                     .initial_shift = (Eigen::MatrixXd(2, 1) << 0, 1).finished(),
+                     .constraints = ProductSet(2)};
+  m.initial_base.add({1}, Box(Eigen::VectorXd::Constant(1, -0.3), Eigen::VectorXd::Constant(1, 0.3), Boundary::Open));
+  const sm::NonlinearRegulator reg = sm::nonlinear_regulator_mode<2, 1, 1>(drag, cruise, m, options());
+  CHECK(reg.remainder.proven);
+  CHECK(reg.mode.dynamics.A(0, 0) == doctest::Approx(-2.0 - 0.2 * 2.0));  // −2 − 0.2 v* at r0 = 2
+  // Sampled: g(e, r) = −0.1 (r + e)² + 0.1 r² − 2 e − A e over the regions.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (std::size_t q = 0; q < reg.remainder.regions.size(); ++q) {
+    const Interval& om = reg.remainder.regions[q](0);
+    const Interval& w = reg.remainder.remainders[q](0);
+    for (int s = 0; s < 2000; ++s) {
+      const double e = om.lower() + U(rng) * (om.upper() - om.lower()), r = 1.0 + 2.0 * U(rng);
+      const double g = -0.1 * (r + e) * (r + e) + 0.1 * r * r - 2.0 * e - reg.mode.dynamics.A(0, 0) * e;
+      CHECK(g >= w.lower() - 1e-13);
+      CHECK(g <= w.upper() + 1e-13);
+    }
+  }
+  // A controller that also feeds back the free position: the tracked row depends on it.
+  const auto feeds_p = [](const auto& x, const auto& r) {
+    using S = std::decay_t<decltype(x[0])>;
+    return std::array<S, 1>{S(0.1 * (r[0] * r[0])) - 2.0 * (x[1] - r[0]) - 0.5 * x[0]};
+  };
+  try {
+    (void)sm::nonlinear_regulator_mode<2, 1, 1>(drag, feeds_p, m, options());
+    FAIL("a controller feeding back a free coordinate was accepted");
+  } catch (const sm::PlantError& e) {
+    MESSAGE(std::string(e.what()));
+    CHECK(e.field() == "plant");
+    CHECK(std::string(e.what()).find("free coordinate") != std::string::npos);
+  }
+}
