@@ -1,7 +1,7 @@
 file(GLOB GRAPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 find_package(SQLite3 REQUIRED)  # the result store (Debian: libsqlite3-dev)
 switchyard_module(graph SOURCES ${GRAPH_SOURCES}
-  PUBLIC_DEPS switchyard::reach switchyard::supervisor
+  PUBLIC_DEPS switchyard::reach switchyard::model switchyard::supervisor
   PRIVATE_DEPS TBB::tbb fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 # The fingerprint of the analysis code that the store keys its results by (stored_build.hpp):
