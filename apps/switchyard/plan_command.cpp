@@ -119,28 +119,6 @@ int run_plan(const PlanArgs& a) {
   return status_code(p.result);
 }
 
-/// The default start: each block of S_i(r) at 90 % of its extent from its centre in the
-/// direction of its last coordinate (+), a stated point of S_i that is not the equilibrium
-/// (the centre, used when a block is an H-polytope or the point is not proven inside).
-Eigen::VectorXd default_start(const sr::SetpointMode& m, const Eigen::VectorXd& r) {
-  const Eigen::VectorXd centre = sg::sample_initial_state(m, r, nullptr);
-  Eigen::VectorXd x = centre;
-  for (const auto& b : m.initial_base.blocks()) {
-    const Eigen::Index c = b.coords.back();
-    const auto l = static_cast<Eigen::Index>(b.coords.size()) - 1;
-    double reach = 0.0;
-    if (const auto* box = std::get_if<Box>(&b.set)) {
-      if (std::isfinite(box->upper()(l)) && std::isfinite(box->lower()(l))) reach = 0.5 * (box->upper()(l) - box->lower()(l));
-    } else if (const auto* ball = std::get_if<Ball>(&b.set)) {
-      reach = ball->radius();
-    } else if (const auto* z = std::get_if<Zonotope>(&b.set)) {
-      reach = z->generators().row(l).cwiseAbs().sum();
-    }
-    x(c) += 0.9 * reach;
-  }
-  return sg::in_initial_set(m, r, x) ? x : centre;
-}
-
 /// w(t) for the runs: none (w = 0), random (seeded, a point of the stage mode's current
 /// disturbance piece, constant on 0.1 s intervals), or one corner of it (generator signs
 /// `corner`, bit g = sign of generator g). The piece is the one at the time since the stage
@@ -194,7 +172,7 @@ Eigen::VectorXd start_state(const Planned& p, const PlanArgs& a) {
   const sg::Plan& plan = *p.result.plan;
   const sr::SetpointMode& start = p.lib.modes[p.request.from];
   const Eigen::VectorXd& r = plan.steps.front().reference;
-  if (a.x0.empty()) return default_start(start, r);
+  if (a.x0.empty()) return sg::default_start_state(start, r);
   Eigen::VectorXd x0 = *as_vector(a.x0);
   if (x0.size() != start.state_dim()) throw ExitWith{kUsage, fmt::format("--x0: expected {} numbers, found {}", start.state_dim(), x0.size())};
   if (!sg::in_initial_set(start, r, x0)) {

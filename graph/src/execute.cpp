@@ -112,4 +112,26 @@ reach::SimulationResult execute_plan(const ModeLibrary& lib, const Plan& plan, c
   return reach::simulate(plan_stages(lib, plan, options), x0, options.simulation);
 }
 
+// The default start: each block of S_i(r) at 90 % of its extent from its centre in the
+// direction of its last coordinate (+), a stated point of S_i that is not the equilibrium
+// (the centre, used when a block is an H-polytope or the point is not proven inside).
+Eigen::VectorXd default_start_state(const reach::SetpointMode& m, const Eigen::VectorXd& r) {
+  const Eigen::VectorXd centre = sample_initial_state(m, r, nullptr);
+  Eigen::VectorXd x = centre;
+  for (const auto& b : m.initial_base.blocks()) {
+    const Eigen::Index c = b.coords.back();
+    const auto l = static_cast<Eigen::Index>(b.coords.size()) - 1;
+    double reach = 0.0;
+    if (const auto* box = std::get_if<Box>(&b.set)) {
+      if (std::isfinite(box->upper()(l)) && std::isfinite(box->lower()(l))) reach = 0.5 * (box->upper()(l) - box->lower()(l));
+    } else if (const auto* ball = std::get_if<Ball>(&b.set)) {
+      reach = ball->radius();
+    } else if (const auto* z = std::get_if<Zonotope>(&b.set)) {
+      reach = z->generators().row(l).cwiseAbs().sum();
+    }
+    x(c) += 0.9 * reach;
+  }
+  return in_initial_set(m, r, x) ? x : centre;
+}
+
 }  // namespace switchyard::graph

@@ -182,7 +182,7 @@ Run simulate(Graph& g, const py::dict& plan_dict, std::optional<Eigen::VectorXd>
   const Eigen::VectorXd& r = p.steps.front().reference;
   Eigen::VectorXd x0;
   if (!x0_given) {
-    x0 = graph::sample_initial_state(start, r, nullptr);
+    x0 = graph::default_start_state(start, r);
   } else {
     x0 = std::move(*x0_given);
     if (x0.size() != start.state_dim()) throw std::invalid_argument(fmt::format("simulate: x0: expected {} numbers, found {}", start.state_dim(), x0.size()));
@@ -379,7 +379,7 @@ void bind_run_and_sweep(py::module_& m) {
   m.def("simulate", &simulate, py::arg("graph"), py::arg("plan"), py::arg("x0") = py::none(), py::kw_only(),
         py::arg("output_step") = 0.01, py::arg("slack") = 1.0,
         "Runs a plan (a dict from plan()) on the modes' closed-loop error dynamics, switching when the supervisor\n"
-        "permits, as `switchyard simulate`: x0 defaults to the centre of S_start(r_start). Returns a Run.");
+        "permits, as `switchyard simulate`: x0 defaults to S_start(r_start)'s blocks at 90 % of their extent along their last coordinate (not the equilibrium). Returns a Run.");
 
   py::class_<Sweep>(m, "SweepResult", "R^ij sampled on a grid: one row per reference pair.")
       .def_property_readonly("from_mode", [](const Sweep& s) { return s.result.from_mode; })

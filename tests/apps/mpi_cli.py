@@ -69,9 +69,9 @@ def descendants(pid):
     return out
 
 
-# A run long enough to be killed in the middle.
+# A run long enough to be killed in the middle (300 modes: several seconds on any machine).
 big = path("big.toml")
-subprocess.run([SY, "synth", "--modes", "80", "--seed", "3", "--no-density", "-o", big], check=True, capture_output=True)
+subprocess.run([SY, "synth", "--modes", "300", "--seed", "3", "--no-density", "-o", big], check=True, capture_output=True)
 out = path("killed.json")
 job = subprocess.Popen(mpirun(2, ["graph", big, "--json", out]), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
 victim = None
@@ -84,8 +84,12 @@ while victim is None and time.time() < deadline and job.poll() is None:
 if victim is None:
     failures.append("could not find the process of rank 1")
 else:
-    time.sleep(1.0)
-    os.kill(victim, signal.SIGKILL)
+    time.sleep(0.5)
+    try:
+        os.kill(victim, signal.SIGKILL)
+    except ProcessLookupError:
+        failures.append("rank 1 ended before it could be killed: the run is too short for this test")
+        victim = None
 _, err = job.communicate(timeout=300)
 if victim is not None:
     if job.returncode == 0:

@@ -25,6 +25,11 @@ bool in_constraints(const reach::SetpointMode& mode, const Eigen::VectorXd& x);
 /// H-polytope block.
 Eigen::VectorXd sample_initial_state(const reach::SetpointMode& mode, const Eigen::VectorXd& r, std::mt19937_64* rng = nullptr);
 
+/// The start of `switchyard simulate` and Python's simulate when none is given: each block of
+/// S_i(r) at 90 % of its extent from its centre along its last coordinate (+), a stated point
+/// of S_i that is not the equilibrium; the centre when that point is not proven inside.
+Eigen::VectorXd default_start_state(const reach::SetpointMode& mode, const Eigen::VectorXd& r);
+
 struct ExecuteOptions {
   reach::SimulationOptions simulation;
   /// w(t) for step k of the plan (zero when empty): must stay inside the mode's disturbance
