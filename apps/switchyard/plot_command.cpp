@@ -233,28 +233,6 @@ r::Figure tube_figure(const sg::ModeLibrary& lib, const PlotArgs& a, Coords c) {
   return fig;
 }
 
-/// The window of `switchyard sweep` (sweep_command.cpp): unbounded sides cut at ±extent (one
-/// unbounded side: 2 extent from the other), open sets moved inside by a millionth.
-Box sweep_window(const Box& R, double extent) {
-  Eigen::VectorXd lo = R.lower(), hi = R.upper();
-  for (Eigen::Index k = 0; k < R.dim(); ++k) {
-    if (!std::isfinite(lo(k)) && !std::isfinite(hi(k))) {
-      lo(k) = -extent;
-      hi(k) = extent;
-    } else if (!std::isfinite(lo(k))) {
-      lo(k) = hi(k) - 2 * extent;
-    } else if (!std::isfinite(hi(k))) {
-      hi(k) = lo(k) + 2 * extent;
-    }
-    if (R.boundary() == Boundary::Open) {
-      const double e = (hi(k) - lo(k)) * 1e-6;
-      lo(k) += e;
-      hi(k) -= e;
-    }
-  }
-  return Box(lo, hi);
-}
-
 r::Figure sweep_figure(const sg::ModeLibrary& lib, const PlotArgs& a) {
   const sr::SetpointMode& mi = mode_named(lib, a.from, "--from");
   const sr::SetpointMode& mj = mode_named(lib, a.to, "--to");
@@ -265,8 +243,8 @@ r::Figure sweep_figure(const sg::ModeLibrary& lib, const PlotArgs& a) {
   const sg::BuildOptions o = a.analysis.options(lib);
   sr::SweepOptions so;
   so.points = {a.grid};
-  so.from_box = sweep_window(mi.references, a.extent);
-  so.to_box = sweep_window(mj.references, a.extent);
+  so.from_box = sr::sweep_window(mi.references, a.extent);
+  so.to_box = sr::sweep_window(mj.references, a.extent);
   so.unbounded_cap = std::numeric_limits<double>::infinity();
   so.horizon = o.pair.horizon;
   const sr::SweepResult res = sr::sweep(mi, mj, sr::mode_tube(mi, o.tube), so);

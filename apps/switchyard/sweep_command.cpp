@@ -5,6 +5,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include <switchyard/reach/sweep.hpp>
+
 #include "cli.hpp"
 
 namespace switchyard::cli {
@@ -22,23 +24,9 @@ struct SweepArgs {
   AnalysisFlags analysis;
 };
 
-/// Grid point g of coordinate k of R: unbounded sides are cut at ±extent, open ones moved
-/// inside by a millionth of the width.
-double axis(const Box& R, Eigen::Index k, int g, int grid, double extent) {
-  double lo = R.lower()(k), hi = R.upper()(k);
-  if (!std::isfinite(lo) && !std::isfinite(hi)) {
-    lo = -extent;
-    hi = extent;
-  } else if (!std::isfinite(lo)) {
-    lo = hi - 2 * extent;
-  } else if (!std::isfinite(hi)) {
-    hi = lo + 2 * extent;
-  }
-  if (R.boundary() == Boundary::Open) {
-    const double e = (hi - lo) * 1e-6;
-    lo += e;
-    hi -= e;
-  }
+/// Grid point g of `grid` on coordinate k of the window (reach::sweep_window).
+double axis(const Box& window, Eigen::Index k, int g, int grid) {
+  const double lo = window.lower()(k), hi = window.upper()(k);
   return grid == 1 ? (lo + hi) / 2 : lo + (hi - lo) * g / (grid - 1);
 }
 
@@ -59,6 +47,7 @@ int run_sweep(const SweepArgs& a) {
   const auto count = static_cast<std::size_t>(total);
   std::vector<sr::ConsistencyResult> results(count);
   std::vector<Eigen::VectorXd> ri(count), rj(count);
+  const Box wi = sr::sweep_window(mi.references, a.extent), wj = sr::sweep_window(mj.references, a.extent);
   Progress progress(fmt::format("sweeping {} reference pairs", count));
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t c) {
@@ -68,9 +57,9 @@ int run_sweep(const SweepArgs& a) {
       const int gk = static_cast<int>(rest % static_cast<std::size_t>(a.grid));
       rest /= static_cast<std::size_t>(a.grid);
       if (k < di) {
-        x(k) = axis(mi.references, k, gk, a.grid, a.extent);
+        x(k) = axis(wi, k, gk, a.grid);
       } else {
-        y(k - di) = axis(mj.references, k - di, gk, a.grid, a.extent);
+        y(k - di) = axis(wj, k - di, gk, a.grid);
       }
     }
     results[c] = sr::consistent_switch(mi, mj, x, y, tube, {o.pair.horizon});

@@ -222,33 +222,6 @@ struct Sweep {
   Eigen::MatrixXd from_refs, to_refs;  ///< points x m_i, points x m_j
 };
 
-/// The swept window of coordinate k of R, as `switchyard sweep` takes it
-/// (apps/switchyard/sweep_command.cpp, axis()): an unbounded side is cut at ±extent (one
-/// unbounded side: 2 extent from the bounded one), an open box is moved inside by a millionth
-/// of the width. The test holds the two to the same points.
-void window(const Box& R, Eigen::Index k, double extent, double& lo, double& hi) {
-  lo = R.lower()(k);
-  hi = R.upper()(k);
-  if (!std::isfinite(lo) && !std::isfinite(hi)) {
-    lo = -extent;
-    hi = extent;
-  } else if (!std::isfinite(lo)) {
-    lo = hi - 2 * extent;
-  } else if (!std::isfinite(hi)) {
-    hi = lo + 2 * extent;
-  }
-  if (R.boundary() == Boundary::Open) {
-    const double e = (hi - lo) * 1e-6;
-    lo += e;
-    hi -= e;
-  }
-}
-
-Box sweep_box(const Box& R, double extent) {
-  Eigen::VectorXd lo(R.dim()), hi(R.dim());
-  for (Eigen::Index k = 0; k < R.dim(); ++k) window(R, k, extent, lo(k), hi(k));
-  return Box(lo, hi);
-}
 
 Sweep sweep(const graph::ModeLibrary& lib, const std::string& from_mode, const std::string& to_mode, int grid, double extent,
             const Overrides& o) {
@@ -262,8 +235,8 @@ Sweep sweep(const graph::ModeLibrary& lib, const std::string& from_mode, const s
   const graph::BuildOptions bo = graph::BuildOptions::from(o.apply(lib));
   reach::SweepOptions so;
   so.points = {grid};
-  so.from_box = sweep_box(mi.references, extent);
-  so.to_box = sweep_box(mj.references, extent);
+  so.from_box = reach::sweep_window(mi.references, extent);
+  so.to_box = reach::sweep_window(mj.references, extent);
   so.unbounded_cap = std::numeric_limits<double>::infinity();
   so.horizon = bo.pair.horizon;
   so.progress = false;

@@ -22,6 +22,26 @@
 
 namespace switchyard::reach {
 
+Box sweep_window(const Box& references, double extent) {
+  Eigen::VectorXd lo = references.lower(), hi = references.upper();
+  for (Eigen::Index k = 0; k < references.dim(); ++k) {
+    if (!std::isfinite(lo(k)) && !std::isfinite(hi(k))) {
+      lo(k) = -extent;
+      hi(k) = extent;
+    } else if (!std::isfinite(lo(k))) {
+      lo(k) = hi(k) - 2 * extent;
+    } else if (!std::isfinite(hi(k))) {
+      hi(k) = lo(k) + 2 * extent;
+    }
+    if (references.boundary() == Boundary::Open) {
+      const double e = (hi(k) - lo(k)) * 1e-6;
+      lo(k) += e;
+      hi(k) -= e;
+    }
+  }
+  return Box(lo, hi);
+}
+
 void SweepResult::point(std::size_t index, Eigen::VectorXd& r_from, Eigen::VectorXd& r_to) const {
   const auto dims = axes.size();
   std::vector<std::size_t> q(dims);

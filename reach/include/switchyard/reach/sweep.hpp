@@ -58,6 +58,11 @@ struct SweepResult {
   void point(std::size_t index, Eigen::VectorXd& r_from, Eigen::VectorXd& r_to) const;
 };
 
+/// The window that `switchyard sweep`, `switchyard plot --what sweep` and Python's sweep grid:
+/// an unbounded side of R is cut at ±extent (one unbounded side: 2 extent from the bounded
+/// one), and an open R is moved inside by a millionth of each width. A closed box.
+Box sweep_window(const Box& references, double extent);
+
 /// Preconditions: as consistent_switch (same state space, tube of `from`), points >= 1 each.
 SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTube& from_tube,
                   const SweepOptions& options = {});
