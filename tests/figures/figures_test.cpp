@@ -125,7 +125,7 @@ TEST_CASE("graph_spec: clusters, submodes, primes on self-transitions, links as 
 TEST_CASE("fast data: the tube of hover starts around S_1(r_1) and ends inside S_2; the plan runs to q3") {
   const fg::PaperData& d = fast_data();
   const auto& hover = d.modes[0];
-  const auto z0 = fg::tube_state_set(hover.tube, 0, d.r1);
+  const auto z0 = switchyard::reach::state_set_at(hover.tube, 0, d.r1);
   const auto rx = fg::coordinate_range(z0, 0);
   const auto rv = fg::coordinate_range(z0, 1);
   CHECK(rx[0] <= -4.0);
@@ -133,12 +133,12 @@ TEST_CASE("fast data: the tube of hover starts around S_1(r_1) and ends inside S
   CHECK(rv[1] >= 4.0);
   CHECK(rv[1] < 4.2);  // the 16-gon outer polygon of the disc, not a box of the whole tube
   // The linearised tube converges: late in the tube the v_x extent is far smaller than at t = 0.
-  const auto zl = fg::tube_state_set(hover.tube, hover.tube.size() - 1, d.r1);
+  const auto zl = switchyard::reach::state_set_at(hover.tube, hover.tube.size() - 1, d.r1);
   const auto vl = fg::coordinate_range(zl, 1);
   CHECK(vl[1] - vl[0] < 0.5 * (rv[1] - rv[0]));
   // Where the figures say the tube is inside S_2(r_2), its v_x extent is inside (-3.5, 3.5).
   if (d.inside12) {
-    const auto vs = fg::coordinate_range(fg::tube_state_set(hover.tube, *d.inside12, d.r1), 1);
+    const auto vs = fg::coordinate_range(switchyard::reach::state_set_at(hover.tube, *d.inside12, d.r1), 1);
     CHECK(vs[0] > -3.5);
     CHECK(vs[1] < 3.5);
   }

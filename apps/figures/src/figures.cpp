@@ -125,7 +125,7 @@ std::vector<Vector2d> tube_band(const reach::SetpointMode& mode, const reach::Mo
     const std::size_t k1 = std::min(count, k0 + group);
     double lo = kInf, hi = -kInf;
     for (std::size_t k = k0; k < k1; ++k) {
-      const auto rg = coordinate_range(tube_segment_set(tube, k, ref), *pos);
+      const auto rg = coordinate_range(reach::segment_set_at(tube, k, ref), *pos);
       lo = std::min(lo, rg[0]);
       hi = std::max(hi, rg[1]);
     }
@@ -221,7 +221,7 @@ r::Figure figure1(const PaperData& d) {
   const auto ks = samples_until(hover.tube, t_star, 4);
   for (std::size_t i = 0; i < ks.size(); ++i) {
     const bool last = i + 1 == ks.size();
-    const Zonotope z = project_tracked(hover.mode, tube_state_set(hover.tube, ks[i], d.r1), PX, VX);
+    const Zonotope z = project_tracked(hover.mode, reach::state_set_at(hover.tube, ks[i], d.r1), PX, VX);
     r::Style st = tube_style(i == 1 ? "reach tube of q_1 at t_k" : "");
     if (last) {
       st = tube_style(fmt::format("tube at {}{}", et.label(), et.inside ? ": inside S_2" : ""), 0.45);
@@ -366,7 +366,7 @@ r::Figure figure5a(const PaperData& d) {
   const auto ks = samples_until(hover.tube, t_star, 6);
   for (std::size_t i = 1; i < ks.size(); ++i) {
     const bool last = i + 1 == ks.size();
-    const Zonotope z = project_tracked(hover.mode, tube_state_set(hover.tube, ks[i], d.r1), PX, VX);
+    const Zonotope z = project_tracked(hover.mode, reach::state_set_at(hover.tube, ks[i], d.r1), PX, VX);
     r::Style st = tube_style(i == 1 ? "tube of q_1 at t_k" : "");
     if (last) {
       st = tube_style(fmt::format("tube at {}", et.label()), 0.45);
@@ -424,7 +424,7 @@ r::Figure figure5b(const PaperData& d) {
   const auto vx_pos = tracked_position(cruise.mode, VX);
   if (!vx_pos) throw std::runtime_error("figure5b: cruise does not track v_x");
   const std::size_t ks = sample_at(cruise.tube, t_star);
-  const auto rg = coordinate_range(tube_state_set(cruise.tube, ks, d.r2), *vx_pos);
+  const auto rg = coordinate_range(reach::state_set_at(cruise.tube, ks, d.r2), *vx_pos);
   r::Style st = tube_style(fmt::format("tube at {}", et.label()), 0.45);
   st.line_width = 1.4;
   r::draw_box(ax, Vector2d(-kInf, rg[0]), Vector2d(kInf, rg[1]), st);

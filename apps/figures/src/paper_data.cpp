@@ -145,41 +145,6 @@ std::optional<Eigen::Index> tracked_position(const reach::SetpointMode& mode, Ei
   return std::nullopt;
 }
 
-namespace {
-
-// z ⊕ {M d}, d = r − r0 (the tube's maps act on the offset from its reference origin).
-Zonotope add_map(const Zonotope& z, const reach::MatrixEnclosure& M, const Eigen::VectorXd& r) {
-  if (M.mid.cols() != r.size())
-    throw std::invalid_argument("tube_state_set: the reference has the wrong dimension");
-  const Eigen::VectorXd c = z.center() + M.mid * r;
-  const Eigen::VectorXd rad = M.rad * r.cwiseAbs();
-  std::vector<Eigen::Index> nz;
-  for (Eigen::Index i = 0; i < rad.size(); ++i) {
-    if (rad(i) > 0.0) nz.push_back(i);
-  }
-  Eigen::MatrixXd G(z.dim(), z.num_generators() + static_cast<Eigen::Index>(nz.size()));
-  G.leftCols(z.num_generators()) = z.generators();
-  Eigen::Index col = z.num_generators();
-  for (Eigen::Index i : nz) {
-    G.col(col).setZero();
-    G(i, col) = std::nextafter(rad(i), kInf);
-    ++col;
-  }
-  return Zonotope(c, G);
-}
-
-}  // namespace
-
-Zonotope tube_state_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r) {
-  if (sample >= tube.size()) throw std::invalid_argument("tube_state_set: sample outside the tube");
-  return add_map(tube.point_set(sample), tube.point_map(sample), r - tube.reference_origin);
-}
-
-Zonotope tube_segment_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r) {
-  if (sample + 1 >= tube.size()) throw std::invalid_argument("tube_segment_set: segment outside the tube");
-  return add_map(tube.segment_set(sample), tube.segment_map(sample), r - tube.reference_origin);
-}
-
 std::array<double, 2> coordinate_range(const Zonotope& z, Eigen::Index coord) {
   if (coord < 0 || coord >= z.dim()) throw std::invalid_argument("coordinate_range: coordinate outside the zonotope");
   const double c = z.center()(coord);
@@ -202,7 +167,7 @@ std::optional<std::size_t> first_sample_inside(const reach::SetpointMode& from, 
     local.add(coords, e.set);
   }
   for (std::size_t k = 0; k < tube.size(); ++k) {
-    if (contains(local, tube_state_set(tube, k, r_from)).holds()) return k;
+    if (contains(local, reach::state_set_at(tube, k, r_from)).holds()) return k;
   }
   return std::nullopt;
 }

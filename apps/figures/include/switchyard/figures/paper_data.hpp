@@ -18,6 +18,7 @@
 #include <switchyard/helicopter/simulation.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/pair_analysis.hpp>
+#include <switchyard/reach/tube_at_reference.hpp>
 #include <switchyard/render/figure.hpp>
 #include <switchyard/render/graph_drawing.hpp>
 #include <switchyard/render/style.hpp>
@@ -81,11 +82,7 @@ ProductSet initial_set(const reach::SetpointMode& mode, const Eigen::VectorXd& r
 /// The position of state coordinate `state` in the mode's tracked coordinates, if tracked.
 std::optional<Eigen::Index> tracked_position(const reach::SetpointMode& mode, Eigen::Index state);
 
-/// Encloses the tracked state x_T(t_k) for reference r: Z(t_k) ⊕ M(t_k) r, where the interval
-/// matrix M(t_k) applied to r adds its radius as axis generators (tracked coordinates).
-Zonotope tube_state_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r);
-/// The same over the whole segment [t_k, t_{k+1}] (segment_set / segment_map).
-Zonotope tube_segment_set(const reach::ModeTube& tube, std::size_t sample, const Eigen::VectorXd& r);
+// The tube for one reference: reach::state_set_at / segment_set_at (tube_at_reference.hpp).
 
 /// The interval [lo, hi] of one coordinate (index into the zonotope) of a zonotope.
 std::array<double, 2> coordinate_range(const Zonotope& z, Eigen::Index coord);
