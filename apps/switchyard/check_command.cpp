@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -46,12 +47,19 @@ int run_check(const CheckArgs& a) {
   std::atomic<std::size_t> done{0};
   const auto t0 = std::chrono::steady_clock::now();
   tbb::parallel_for(std::size_t{0}, lib.modes.size(), [&](std::size_t q) {
+    std::optional<sr::ModeTube> tube;
     try {
-      const sr::ModeTube tube = sr::mode_tube(lib.modes[q], o.tube);
-      const sr::TubeOptions longer = sr::invariance_tube_options(lib.modes[q], o.tube);
-      invariance[q] = sr::prove_invariance(lib.modes[q], longer.horizon > o.tube.horizon ? sr::mode_tube(lib.modes[q], longer) : tube);
+      tube = sr::mode_tube(lib.modes[q], o.tube);
     } catch (const std::exception& e) {
       failures[q] = e.what();
+    }
+    // Assumption 1 may need a longer tube than the graph's (into the last disturbance piece);
+    // when that one breaks a limit, the assumption is unknown, the library is still fine.
+    const sr::TubeOptions longer = sr::invariance_tube_options(lib.modes[q], o.tube);
+    try {
+      if (tube) invariance[q] = sr::prove_invariance(lib.modes[q], longer.horizon > o.tube.horizon ? sr::mode_tube(lib.modes[q], longer) : *tube);
+    } catch (const std::exception& e) {
+      invariance[q].reason = fmt::format("the tube up to {:.6g} s that the proof needs cannot be computed: {}", longer.horizon, e.what());
     }
     progress(++done, lib.modes.size());
   });

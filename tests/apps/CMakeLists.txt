@@ -30,6 +30,8 @@ cli_test(usage_error "-DARGS=${SY}\;plan\;${EX}" -DCODE=2)
 cli_test(check_example "-DARGS=${SY}\;check\;${EX}" -DCODE=0 "-DSTDOUT=3 modes")
 cli_test(check_assumption1 "-DARGS=${SY}\;check\;${EX}" -DCODE=0
   "-DSTDOUT=assumption 1: cruise: proven for r in")
+cli_test(check_assumption1_long_tube "-DARGS=${SY}\;check\;${CMAKE_CURRENT_SOURCE_DIR}/late-disturbance-piece.toml" -DCODE=0
+  "-DSTDOUT=assumption 1: hold: unknown: the tube up to 90060 s that the proof needs cannot be computed")
 cli_test(check_plant_example "-DARGS=${SY}\;check\;${PROJECT_SOURCE_DIR}/examples/three-modes-plant.toml" -DCODE=0
   "-DSTDOUT=error dynamics A = (A - BK)_TT = [[0, 1], [-1, -2]]")
 cli_test(graph_example "-DARGS=${SY}\;graph\;${EX}\;--json\;${OUT}/graph.json\;--dot\;${OUT}/graph.dot" -DCODE=0
