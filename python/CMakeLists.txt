@@ -3,7 +3,8 @@
 # ${PROJECT_BINARY_DIR}/python/switchyard so that PYTHONPATH=build/python imports it.
 set(SWITCHYARD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 
-pybind11_add_module(switchyard_python MODULE src/module.cpp src/errors.cpp src/sets.cpp src/library.cpp src/tube.cpp src/analyses.cpp)
+pybind11_add_module(switchyard_python MODULE src/module.cpp src/errors.cpp src/sets.cpp src/library.cpp src/tube.cpp src/analyses.cpp
+  src/model.cpp src/explain.cpp src/store.cpp)
 set_target_properties(switchyard_python PROPERTIES OUTPUT_NAME _switchyard
   LIBRARY_OUTPUT_DIRECTORY ${SWITCHYARD_PYTHON_DIR}/switchyard)
 target_link_libraries(switchyard_python PRIVATE switchyard::graph fmt::fmt switchyard_flags)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include <switchyard/graph/explain_pair.hpp>
 #include <switchyard/graph/store_codec.hpp>
 #include <switchyard/reach/tube_limits.hpp>
 
@@ -207,18 +208,8 @@ void Outputs::commit() {
   }
 }
 
-std::string g6(const Eigen::VectorXd& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i));
-  return s + "]";
-}
+std::string g6(const Eigen::VectorXd& v) { return graph::format_vector_g6(v); }
 
-std::string g6(const Box& b) {
-  const bool o = b.boundary() == Boundary::Open;
-  std::string s;
-  for (Eigen::Index i = 0; i < b.dim(); ++i)
-    s += fmt::format("{}{}{:.6g}, {:.6g}{}", i ? " x " : "", o ? "(" : "[", b.lower()(i), b.upper()(i), o ? ")" : "]");
-  return s;
-}
+std::string g6(const Box& b) { return graph::format_box_g6(b); }
 
 }  // namespace switchyard::cli

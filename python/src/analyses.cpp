@@ -20,6 +20,8 @@
 #include <switchyard/graph.hpp>
 #include <switchyard/graph/guard_export.hpp>
 #include <switchyard/graph/guard_export_c.hpp>
+#include <switchyard/graph/result_store.hpp>
+#include <switchyard/graph/stored_build.hpp>
 #include <switchyard/graph/synth.hpp>
 #include <switchyard/supervisor/guard_file.hpp>
 #include <switchyard/supervisor/supervisor.hpp>
@@ -62,6 +64,7 @@ struct Overrides {
 struct Graph {
   graph::ModeLibrary library;
   graph::BuiltGraph built;
+  std::optional<graph::StoreStats> store_stats;  ///< with a store: what was read and computed
   std::unique_ptr<graph::Planner> planner;
   py::object json;  ///< graph_json parsed, made on first use
 
@@ -91,7 +94,15 @@ struct ProgressReport {
   }
 };
 
-std::shared_ptr<Graph> build(const graph::ModeLibrary& lib, const py::object& progress, const Overrides& o) {
+/// Where build_graph keeps its results between runs: a store file, and the root label it
+/// records for gc (default "python:" and the library's name).
+struct StoreUse {
+  std::optional<std::filesystem::path> path;
+  bool rebuild = false;
+  std::optional<std::string> root;
+};
+
+std::shared_ptr<Graph> build(const graph::ModeLibrary& lib, const py::object& progress, const Overrides& o, const StoreUse& store) {
   auto g = std::make_shared<Graph>();
   g->library = lib;
   graph::BuildOptions options = graph::BuildOptions::from(o.apply(lib));
@@ -101,11 +112,21 @@ std::shared_ptr<Graph> build(const graph::ModeLibrary& lib, const py::object& pr
     report.total = t;
     report.done = d;
   };
+  std::optional<graph::ResultStore> results;
+  if (store.path) {
+    graph::ResultStore::Options so;
+    so.rebuild = store.rebuild;
+    results.emplace(*store.path, so);
+  }
+  const std::string root = store.root.value_or("python:" + lib.name);
   g->built = run_interruptible<graph::BuiltGraph>(
       [&](const std::atomic<bool>* cancel) {
         graph::BuildOptions oc = options;
         oc.cancel = cancel;
-        return graph::build_graph(g->library, oc);
+        if (!results) return graph::build_graph(g->library, oc);
+        graph::StoredBuild sb = graph::build_graph_with_store(g->library, oc, *results, root);
+        g->store_stats = sb.stats;
+        return std::move(sb.built);
       },
       [&report] { report.poll(); });
   report.poll();
@@ -194,11 +215,11 @@ Run simulate(Graph& g, const py::dict& plan_dict, std::optional<Eigen::VectorXd>
   graph::ExecuteOptions eo;
   eo.simulation.output_step = output_step;
   eo.slack = slack;
-  reach::SimulationResult sim;
-  {
-    const py::gil_scoped_release release;
-    sim = graph::execute_plan(g.library, p, x0, eo);
-  }
+  const reach::SimulationResult sim = run_interruptible<reach::SimulationResult>([&](const std::atomic<bool>* cancel) {
+    graph::ExecuteOptions oc = eo;
+    oc.simulation.cancel = cancel;
+    return graph::execute_plan(g.library, p, x0, oc);
+  });
   Run run;
   const auto n = static_cast<Eigen::Index>(x0.size());
   run.times = Eigen::Map<const Eigen::VectorXd>(sim.times.data(), static_cast<Eigen::Index>(sim.times.size()));
@@ -278,6 +299,15 @@ void bind_graph(py::module_& m) {
       .def_property_readonly("summary", [](Graph& g) { return g.fields()["summary"]; })
       .def_property_readonly("library", [](const Graph& g) -> const graph::ModeLibrary& { return g.library; },
                              py::return_value_policy::reference_internal)
+      .def_property_readonly("store_stats", [](const Graph& g) -> py::object {
+        if (!g.store_stats) return py::none();
+        py::dict d;
+        d["tubes_computed"] = g.store_stats->tubes_computed;
+        d["tubes_read"] = g.store_stats->tubes_read;
+        d["pairs_computed"] = g.store_stats->pairs_computed;
+        d["pairs_read"] = g.store_stats->pairs_read;
+        return d;
+      }, "with a store: the tubes and pairs computed and read (None without one)")
       .def_property_readonly("timings", [](const Graph& g) {
         const auto& t = g.built.timings;
         py::dict d;
@@ -321,14 +351,19 @@ void bind_graph(py::module_& m) {
   m.def(
       "build_graph",
       [](const graph::ModeLibrary& lib, const py::object& progress, std::optional<double> step, std::optional<double> horizon,
-         std::optional<double> pair_horizon, std::optional<int> max_order, std::optional<bool> product_cover) {
-        return build(lib, progress, {step, horizon, pair_horizon, max_order, product_cover});
+         std::optional<double> pair_horizon, std::optional<int> max_order, std::optional<bool> product_cover,
+         std::optional<std::filesystem::path> store, bool rebuild_store, std::optional<std::string> store_root) {
+        return build(lib, progress, {step, horizon, pair_horizon, max_order, product_cover}, {std::move(store), rebuild_store, std::move(store_root)});
       },
       py::arg("lib"), py::arg("progress") = false, py::kw_only(), py::arg("step") = py::none(), py::arg("horizon") = py::none(),
       py::arg("pair_horizon") = py::none(), py::arg("max_order") = py::none(), py::arg("product_cover") = py::none(),
+      py::arg("store") = py::none(), py::arg("rebuild_store") = false, py::arg("store_root") = py::none(),
       "Algorithm 1 on the library: tubes, every ordered pair, the graph. Runs without the GIL; Ctrl-C stops it\n"
       "(KeyboardInterrupt). progress: True for a bar on sys.stderr, or a callable(done, total). The keyword\n"
-      "arguments override the library's [analysis] settings, as the command line's flags do.");
+      "arguments override the library's [analysis] settings, as the command line's flags do.\n"
+      "store: a result store file (SQLite, `switchyard graph --store`): only the tubes and pairs it lacks are computed,\n"
+      "the graph is the same bit for bit; rebuild_store starts it afresh; store_root is the label recorded for\n"
+      "store_gc (default \"python:\" + the library's name). StoreError for an unusable store.");
   m.def("synthetic_library", &graph::synthetic_library, py::arg("modes"), py::arg("seed") = 1,
         "A synthetic flight-guidance-like library of `modes` modes (`switchyard synth`).");
   m.def("plan", &plan, py::arg("graph"), py::arg("start"), py::arg("target"), py::arg("cost") = "switches",
@@ -352,7 +387,8 @@ void bind_run_and_sweep(py::module_& m) {
   m.def("simulate", &simulate, py::arg("graph"), py::arg("plan"), py::arg("x0") = py::none(), py::kw_only(),
         py::arg("output_step") = 0.01, py::arg("slack") = 1.0,
         "Runs a plan (a dict from plan()) on the modes' closed-loop error dynamics, switching when the supervisor\n"
-        "permits, as `switchyard simulate`: x0 defaults to S_start(r_start)'s blocks at 90 % of their extent along their last coordinate (not the equilibrium). Returns a Run.");
+        "permits, as `switchyard simulate`: x0 defaults to S_start(r_start)'s blocks at 90 % of their extent along their last coordinate (not the equilibrium). Returns a Run.\n"
+        "Runs without the GIL; Ctrl-C stops it (KeyboardInterrupt).");
 
   py::class_<Sweep>(m, "SweepResult", "R^ij sampled on a grid: one row per reference pair.")
       .def_property_readonly("from_mode", [](const Sweep& s) { return s.result.from_mode; })

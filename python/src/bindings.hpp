@@ -10,5 +10,8 @@ void bind_sets(pybind11::module_& m);      // Box, Zonotope, Ball, HPolytope, Pr
 void bind_library(pybind11::module_& m);   // SetpointMode, Library, load_library
 void bind_tube(pybind11::module_& m);      // mode_tube -> ModeTube
 void bind_analyses(pybind11::module_& m);  // build_graph, Graph, plan, sweep, simulate
+void bind_model(pybind11::module_& m);     // lqr, place_poles, regulator_mode
+void bind_explain(pybind11::module_& m);   // explain: one pair's verdict and what decided it
+void bind_store(pybind11::module_& m);     // store_info, store_gc, StoreError
 
 }  // namespace switchyard::python

@@ -19,14 +19,15 @@
 #include <switchyard/reach/setpoint_mode.hpp>
 
 #include "bindings.hpp"
+#include "mode_sets.hpp"
 
 namespace py = pybind11;
 
 namespace switchyard::python {
 
-namespace {
-
 using reach::SetpointMode;
+
+namespace {
 
 /// Coordinates given by name (from `states`) or by index.
 std::vector<Eigen::Index> coordinates(const std::vector<std::variant<Eigen::Index, std::string>>& given,
@@ -47,8 +48,8 @@ std::vector<Eigen::Index> coordinates(const std::vector<std::variant<Eigen::Inde
   return out;
 }
 
-/// The disturbance bound: None; one set (for all time); or a list of (until, set) pieces in
-/// order of `until` (the last until is inf). Sets are Zonotope or Box (converted to its zonotope).
+}  // namespace
+
 std::vector<reach::DisturbancePiece> disturbance_pieces(const py::object& given) {
   std::vector<reach::DisturbancePiece> out;
   if (given.is_none()) return out;
@@ -69,24 +70,21 @@ std::vector<reach::DisturbancePiece> disturbance_pieces(const py::object& given)
   return out;
 }
 
-SetpointMode make_mode(std::string name, std::vector<std::string> states, Box references, Eigen::MatrixXd equilibrium_map,
-                       const std::vector<std::variant<Eigen::Index, std::string>>& tracked, Eigen::MatrixXd A, Eigen::MatrixXd B,
-                       const py::object& disturbance, ProductSet initial, const py::object& initial_shift,
-                       std::optional<ProductSet> constraints, std::optional<Eigen::VectorXd> equilibrium_offset) {
-  const auto n = static_cast<Eigen::Index>(states.size());
-  SetpointMode mode{std::move(name),
-                    states,
-                    std::move(references),
-                    equilibrium_offset.value_or(Eigen::VectorXd::Zero(n)),
-                    std::move(equilibrium_map),
-                    coordinates(tracked, states, "tracked"),
-                    {std::move(A), std::move(B), disturbance_pieces(disturbance)},
-                    std::move(initial),
+SetpointMode mode_sets(ModeSets f) {
+  const auto n = static_cast<Eigen::Index>(f.states.size());
+  SetpointMode mode{std::move(f.name),
+                    f.states,
+                    std::move(f.references),
+                    f.equilibrium_offset.value_or(Eigen::VectorXd::Zero(n)),
+                    std::move(f.equilibrium_map),
+                    coordinates(f.tracked, f.states, "tracked"),
+                    {},
+                    std::move(f.initial),
                     Eigen::MatrixXd(),
-                    constraints ? std::move(*constraints) : ProductSet(n),
+                    f.constraints ? std::move(*f.constraints) : ProductSet(n),
                     };
-  if (py::isinstance<py::str>(initial_shift)) {
-    const auto s = initial_shift.cast<std::string>();
+  if (py::isinstance<py::str>(f.initial_shift)) {
+    const auto s = f.initial_shift.cast<std::string>();
     if (s == "equilibrium") {
       mode.initial_shift = mode.equilibrium_map;
     } else if (s == "fixed") {
@@ -95,8 +93,20 @@ SetpointMode make_mode(std::string name, std::vector<std::string> states, Box re
       throw std::invalid_argument(fmt::format("initial_shift: expected \"equilibrium\", \"fixed\" or an n x m matrix, found \"{}\"", s));
     }
   } else {
-    mode.initial_shift = initial_shift.cast<Eigen::MatrixXd>();
+    mode.initial_shift = f.initial_shift.cast<Eigen::MatrixXd>();
   }
+  return mode;
+}
+
+namespace {
+
+SetpointMode make_mode(std::string name, std::vector<std::string> states, Box references, Eigen::MatrixXd equilibrium_map,
+                       std::vector<std::variant<Eigen::Index, std::string>> tracked, Eigen::MatrixXd A, Eigen::MatrixXd B,
+                       const py::object& disturbance, ProductSet initial, const py::object& initial_shift,
+                       std::optional<ProductSet> constraints, std::optional<Eigen::VectorXd> equilibrium_offset) {
+  SetpointMode mode = mode_sets({std::move(name), std::move(states), std::move(references), std::move(equilibrium_map), std::move(tracked),
+                                 std::move(initial), initial_shift, std::move(constraints), std::move(equilibrium_offset)});
+  mode.dynamics = {std::move(A), std::move(B), disturbance_pieces(disturbance)};
   reach::validate(mode);
   return mode;
 }

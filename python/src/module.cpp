@@ -9,4 +9,7 @@ PYBIND11_MODULE(_switchyard, m) {
   switchyard::python::bind_library(m);
   switchyard::python::bind_tube(m);
   switchyard::python::bind_analyses(m);
+  switchyard::python::bind_model(m);
+  switchyard::python::bind_explain(m);
+  switchyard::python::bind_store(m);
 }

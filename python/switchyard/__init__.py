@@ -10,15 +10,23 @@ The names follow the C++ API (docs/python.md):
   SetpointMode(...) and Library(states, modes) build them from numpy arrays.
 - analyses: build_graph(lib) -> Graph (.transitions, .rejected, .submodes, .links, .to_json);
   plan(graph, start, target, ...) -> dict; sweep(lib, from_mode, to_mode, grid=N) -> SweepResult;
-  simulate(graph, plan) -> Run (unpacks as times, states).
+  simulate(graph, plan) -> Run (unpacks as times, states); explain(lib, from_mode, to_mode, ...) -> dict;
+  build_graph(lib, store=FILE) with store_info(FILE) / store_gc(FILE).
+- from plants: regulator_mode(A, B, K, ...) -> LinearRegulator (.mode); lqr(A, B, Q, R); place_poles(A, B, poles).
 - switchyard.plot: matplotlib drawings of sets, tubes, sweeps and plans.
 
 Errors are the C++ ones with the same messages: ValueError (LoadError for a library file, with
-file:line:column), SizeLimitError, OutputError (an OSError).
+file:line:column), PlantError (a ValueError with .field), SizeLimitError, OutputError (an OSError),
+StoreError and StoreFormatError (RuntimeErrors).
 """
 
 from ._switchyard import (  # noqa: F401
     Ball,
+    LinearRegulator,
+    LqrResult,
+    PlantError,
+    StoreError,
+    StoreFormatError,
     Boundary,
     Box,
     Cancelled,
@@ -38,18 +46,24 @@ from ._switchyard import (  # noqa: F401
     affine_map,
     build_graph,
     contains,
+    explain,
     halfspaces,
     interval_hull,
     linear_map,
+    lqr,
     load_library,
     load_library_from_string,
     minkowski_sum,
     mode_tube,
     ModeTube,
+    place_poles,
     plan,
     project,
     reduce_order,
+    regulator_mode,
     simulate,
+    store_gc,
+    store_info,
     support,
     support_point,
     sweep,

@@ -220,3 +220,29 @@ def test_ctrl_c_interrupts_a_sweep(source_dir):
     finally:
         timer.cancel()
     assert time.monotonic() - t0 < 20
+
+
+def slow_library():
+    """Two 1-D modes where a's error decays at 1e-5 /s: entering S_b takes about 59,000 s, a
+    few million integrator steps (max_step 0.01 s), many seconds of simulation on any machine."""
+    st = ["x"]
+    boxes = dict(references=sy.Box([0.0], [0.0]), equilibrium_map=np.array([[1.0]]), tracked=["x"], B=[[1.0]],
+                 constraints=sy.ProductSet(1).add([0], sy.Box([-10.0], [10.0])))
+    a = sy.SetpointMode(name="a", states=st, A=[[-1e-5]], initial=sy.ProductSet(1).add([0], sy.Box([-1.0], [1.0])), **boxes)
+    b = sy.SetpointMode(name="b", states=st, A=[[-0.1]], initial=sy.ProductSet(1).add([0], sy.Box([-0.5], [0.5])), **boxes)
+    return sy.Library(st, [a, b], step=50.0, horizon=2e5)
+
+
+def test_ctrl_c_interrupts_a_simulation():
+    g = sy.build_graph(slow_library())
+    p = sy.plan(g, "a", "b", start_ref=[0.0], target_ref=[0.0])
+    assert p["found"] and p["time_bound"] > 5e4
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sy.simulate(g, p, output_step=1000.0)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - t0 < 5  # stopped at an integrator step, not at the end

@@ -117,6 +117,7 @@ SimulationResult simulate(const std::vector<Stage>& stages, const Eigen::VectorX
         stopped = true;
         break;
       }
+      if (cancel_requested(options.cancel)) throw Cancelled("simulate: cancelled");
       const auto [t0, t1] = stepper.do_step(sys);
       (void)t0;
       // Check points: the output grid inside (t_prev, min(t1, t_end)], then t1 itself.

@@ -13,6 +13,8 @@
 
 #include <Eigen/Dense>
 
+#include <switchyard/reach/cancelled.hpp>
+
 namespace switchyard::reach {
 
 /// x' = f(x), autonomous.
@@ -45,6 +47,8 @@ struct SimulationOptions {
   double event_tolerance = 1e-10;  ///< bisection stops when the bracket is this narrow (seconds)
   double final_dwell = 10.0;      ///< the last stage runs this long when its max_duration is infinite
   bool record = true;             ///< false: keep only switch times/states and violations (Monte Carlo)
+  /// Checked before every integrator step: once set, simulate throws Cancelled (cancelled.hpp).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct ConstraintViolation {
