@@ -963,13 +963,19 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // Every candidate r_i lies in the capped box inside R_i: when the tube shows X_i on all its
   // segments for the whole R_i (XRows::whole), no trajectory leaves X_i within the samples, so
   // the exit witness search cannot succeed and is not run (as in step 2c).
+  // The search asks only for verdicts (reasons and explanations cost a pass over the whole
+  // table per undecided point); the one pair that settles it is decided again with them.
   detail::PointAsk ask;
   ask.exit_witness = !(T.samples > 0 && T.x->whole + 1 >= T.samples);
+  ask.reasons = false;
   for (std::size_t x : cand)
     for (std::size_t y : cand) {
       if (x == y) continue;
       const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
-      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, ask);
+      if (detail::decide(from, to, tube, T, a, d, horizon, ask).verdict != Consistency::NotConsistent) continue;
+      detail::PointAsk with_reasons = ask;
+      with_reasons.reasons = true;
+      const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, with_reasons);
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
         pa.witness = r.witness;
