@@ -964,12 +964,15 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   // segments for the whole R_i (XRows::whole), no trajectory leaves X_i within the samples, so
   // the exit witness search cannot succeed and is not run (as in step 2c).
   // The search asks only for verdicts (reasons and explanations cost a pass over the whole
-  // table per undecided point); the one pair that settles it is decided again with them.
+  // table per undecided point); the one pair that settles it is decided again with them. The
+  // reported pair is the first failing y of the last x that has one, so x runs backwards and
+  // the search stops there.
   detail::PointAsk ask;
   ask.exit_witness = !(T.samples > 0 && T.x->whole + 1 >= T.samples);
   ask.reasons = false;
-  for (std::size_t x : cand)
+  for (auto xi = cand.rbegin(); xi != cand.rend() && pa.shape != ProductShape::NotProduct; ++xi)
     for (std::size_t y : cand) {
+      const std::size_t x = *xi;
       if (x == y) continue;
       const Eigen::VectorXd a = good[x].head(mi), d = good[y].tail(mj);
       if (detail::decide(from, to, tube, T, a, d, horizon, ask).verdict != Consistency::NotConsistent) continue;
