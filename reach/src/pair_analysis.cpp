@@ -970,6 +970,9 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   detail::PointAsk ask;
   ask.exit_witness = !(T.samples > 0 && T.x->whole + 1 >= T.samples);
   ask.reasons = false;
+  // Only NotConsistent matters here, and a pair with S_i(r_i) inside S_j(r_j) and X_i has no
+  // (sound) witness: its initial-set test, interval arithmetic, is skipped.
+  ask.inside = false;
   for (auto xi = cand.rbegin(); xi != cand.rend() && pa.shape != ProductShape::NotProduct; ++xi)
     for (std::size_t y : cand) {
       const std::size_t x = *xi;
@@ -978,6 +981,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
       if (detail::decide(from, to, tube, T, a, d, horizon, ask).verdict != Consistency::NotConsistent) continue;
       detail::PointAsk with_reasons = ask;
       with_reasons.reasons = true;
+      with_reasons.inside.reset();
       const ConsistencyResult r = detail::decide(from, to, tube, T, a, d, horizon, with_reasons);
       if (r.verdict == Consistency::NotConsistent) {
         pa.shape = ProductShape::NotProduct;
