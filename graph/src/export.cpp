@@ -1,6 +1,8 @@
 #include <switchyard/graph/export.hpp>
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <ostream>
 #include <span>
@@ -31,38 +33,6 @@ json box(const Box& b) {
   return {{"lower", vec(b.lower())}, {"upper", vec(b.upper())}, {"boundary", b.boundary() == Boundary::Open ? "open" : "closed"}};
 }
 
-json numbers(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) {
-    if (std::isfinite(x)) {
-      a.push_back(x);
-    } else {
-      a.push_back(nullptr);
-    }
-  }
-  return a;
-}
-
-json explanation_object(const reach::Explanation& e) {
-  json j;
-  j["set"] = reach::to_string(e.set);
-  j["inequality"] = e.inequality;
-  j["coordinate"] = e.coordinate >= 0 ? json(e.coordinate) : json(nullptr);
-  j["face"] = e.face >= 0 ? json(e.face) : json(nullptr);
-  auto refs = [](const std::vector<double>& lo, const std::vector<double>& hi) {
-    return lo.empty() && hi.empty() ? json(nullptr) : json{{"lower", numbers(lo)}, {"upper", numbers(hi)}};
-  };
-  j["from_ref"] = refs(e.from_ref_lower, e.from_ref_upper);
-  j["to_ref"] = refs(e.to_ref_lower, e.to_ref_upper);
-  const bool forever = std::isinf(e.time_lower);
-  j["time"] = std::isnan(e.time_lower) || forever ? json(nullptr) : json{e.time_lower, e.time_upper};
-  j["forever"] = forever;
-  j["margin"] = std::isfinite(e.margin) ? json(e.margin) : json(nullptr);
-  j["cover_loss"] = std::isfinite(e.cover_loss) ? json(e.cover_loss) : json(nullptr);
-  j["hint"] = reach::to_string(e.hint);
-  return j;
-}
-
 std::string dot_id(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -90,14 +60,14 @@ namespace {
 // ensure_ascii, non-ASCII), so such strings, the long generated reasons among them, skip the
 // serializer; any other string goes through nlohmann, which also rejects invalid UTF-8 as
 // dump() of the whole document would.
-void append_quoted(std::string& out, const std::string& s) {
+void append_quoted(std::string& out, std::string_view s) {
   const bool plain = std::all_of(s.begin(), s.end(), [](char c) { return c >= 0x20 && c <= 0x7e && c != '"' && c != '\\'; });
   if (plain) {
     out += '"';
     out += s;
     out += '"';
   } else {
-    out += json(s).dump();
+    out += json(std::string(s)).dump();
   }
 }
 
@@ -108,13 +78,23 @@ std::string quoted(const std::string& s) {
 }
 
 // A number as dump() writes it; vec() stores non-finite values as null, and dump() writes a
-// non-finite double as null too, so both paths agree.
+// non-finite double as null too, so both paths agree. The digits are nlohmann's own (the Grisu2 shortest round-trip form its serializer writes for a
+// double, detail::to_chars), without building a json value per number.
 void append_number(std::string& out, double x) {
   if (std::isfinite(x)) {
-    out += json(x).dump();
+    std::array<char, 64> buffer{};
+    const char* end = nlohmann::detail::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+    out.append(buffer.data(), static_cast<std::size_t>(end - buffer.data()));
   } else {
     out += "null";
   }
+}
+
+// An integer as dump() writes it (plain decimal).
+void append_integer(std::string& out, long long x) {
+  std::array<char, 24> buffer{};
+  const auto r = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  out.append(buffer.data(), r.ptr);
 }
 
 // An array of numbers as dump(2) writes it when its key is indented by `indent` spaces.
@@ -151,6 +131,87 @@ void append_box(std::string& out, const Box& b, std::size_t indent) {
   out += b.boundary() == Boundary::Open ? "\"boundary\": \"open\"\n" : "\"boundary\": \"closed\"\n";
   out.append(indent, ' ');
   out += '}';
+}
+
+// The members of an object as dump(2) writes them when the object's key is indented by `indent`
+// spaces: "{", one member per line at indent + 2, "}" at indent. Every object written with it has
+// at least one member, so the empty form "{}" is never needed.
+class Members {
+ public:
+  Members(std::string& out, std::size_t indent) : out_(out), indent_(indent) { out_ += '{'; }
+  // Starts member `key` (a fixed ASCII name that needs no escaping); the caller appends the value.
+  std::string& key(std::string_view key) {
+    out_ += first_ ? "\n" : ",\n";
+    first_ = false;
+    out_.append(indent_ + 2, ' ');
+    out_ += '"';
+    out_ += key;
+    out_ += "\": ";
+    return out_;
+  }
+  void end() {
+    out_ += '\n';
+    out_.append(indent_, ' ');
+    out_ += '}';
+  }
+  std::size_t inner() const { return indent_ + 2; }
+
+ private:
+  std::string& out_;
+  std::size_t indent_;
+  bool first_ = true;
+};
+
+void append_number_or_null(std::string& out, bool present, double x) {
+  if (present) {
+    append_number(out, x);
+  } else {
+    out += "null";
+  }
+}
+
+// A reference pair of an explanation: null when both bounds are empty, else {"lower", "upper"}.
+void append_refs(std::string& out, const std::vector<double>& lo, const std::vector<double>& hi, std::size_t indent) {
+  if (lo.empty() && hi.empty()) {
+    out += "null";
+    return;
+  }
+  Members m(out, indent);
+  append_numbers(m.key("lower"), lo, m.inner());
+  append_numbers(m.key("upper"), hi, m.inner());
+  m.end();
+}
+
+// The "explanation" object (docs/graph.md, "Explanations") as dump(2) writes it when its key is
+// indented by `indent` spaces.
+void append_explanation(std::string& out, const reach::Explanation& e, std::size_t indent) {
+  Members m(out, indent);
+  append_quoted(m.key("set"), reach::to_string(e.set));
+  append_quoted(m.key("inequality"), e.inequality);
+  if (e.coordinate >= 0) {
+    append_integer(m.key("coordinate"), e.coordinate);
+  } else {
+    m.key("coordinate") += "null";
+  }
+  if (e.face >= 0) {
+    append_integer(m.key("face"), e.face);
+  } else {
+    m.key("face") += "null";
+  }
+  append_refs(m.key("from_ref"), e.from_ref_lower, e.from_ref_upper, m.inner());
+  append_refs(m.key("to_ref"), e.to_ref_lower, e.to_ref_upper, m.inner());
+  const bool forever = std::isinf(e.time_lower);
+  if (std::isnan(e.time_lower) || forever) {
+    m.key("time") += "null";
+  } else {
+    const double time[] = {e.time_lower, e.time_upper};
+    append_numbers(m.key("time"), time, m.inner());
+  }
+  m.key("forever") += forever ? "true" : "false";
+  append_number_or_null(m.key("margin"), std::isfinite(e.margin), e.margin);
+  append_number_or_null(m.key("cover_loss"), std::isfinite(e.cover_loss), e.cover_loss);
+  append_quoted(m.key("hint"), reach::to_string(e.hint));
+  m.end();
 }
 
 // One object element of a top-level array, laid out as dump(2) does at that depth: "{" at 4
@@ -287,7 +348,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     e.add("exit_submode", submode_q[2 * t]);
     e.add("entry_submode", submode_q[2 * t + 1]);
     append_quoted(e.key("how"), x.how);
-    append_indented(e.key("explanation"), explanation_object(x.explanation).dump(2), 6);
+    append_explanation(e.key("explanation"), x.explanation, 6);
     e.end();
   });
   append_array(o, "rejected", g.rejected.size(), [&](std::size_t i) {
@@ -298,7 +359,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
     append_quoted(e.key("kind"), to_string(r.kind));
     append_quoted(e.key("reason"), r.reason);
     if (r.witness) append_numbers(e.key("witness"), values(*r.witness), 6);
-    append_indented(e.key("explanation"), explanation_object(r.explanation).dump(2), 6);
+    append_explanation(e.key("explanation"), r.explanation, 6);
     e.end();
   });
   append_array(o, "submodes", g.submode_count(), [&](std::size_t s) {
@@ -333,7 +394,11 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
 }
 }  // namespace
 
-std::string explanation_json(const reach::Explanation& e) { return explanation_object(e).dump(2); }
+std::string explanation_json(const reach::Explanation& e) {
+  std::string out;
+  append_explanation(out, e, 0);
+  return out;
+}
 
 std::string graph_json(const ConsistentGraph& g) {
   std::string out;
