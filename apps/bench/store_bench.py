@@ -9,7 +9,10 @@ to a build of the same library without the store, and that each edit computed ex
 must (2N + 1 pairs and 1 tube for an added mode, 2N - 1 pairs and 1 tube for a changed one,
 nothing for a reorder or a rename).
 
-usage: store_bench.py SWITCHYARD WORK_DIR [--modes N] [--seed S] [--no-reference-timing]
+With --no-json the runs write no JSON (the store's own cost without the 357 MB output); the
+store's results are then compared through the summary lines instead of the JSON.
+
+usage: store_bench.py SWITCHYARD WORK_DIR [--modes N] [--seed S] [--no-json]
 Exit status 0 when every check passes.
 """
 import argparse
@@ -25,6 +28,7 @@ ap.add_argument("switchyard")
 ap.add_argument("work")
 ap.add_argument("--modes", type=int, default=500)
 ap.add_argument("--seed", type=int, default=1)
+ap.add_argument("--no-json", action="store_true", help="write no JSON; compare the summaries")
 args = ap.parse_args()
 SY, WORK, N = args.switchyard, args.work, args.modes
 os.makedirs(WORK, exist_ok=True)
@@ -91,7 +95,8 @@ for suffix in ("", "-wal", "-shm"):
     if os.path.exists(store + suffix):
         os.remove(store + suffix)
 
-print(f"switchyard graph --store at N = {N} (seed {args.seed}), {os.cpu_count()} cores")
+print(f"switchyard graph --store at N = {N} (seed {args.seed}), {os.cpu_count()} cores, {'no JSON' if args.no_json else 'with --json'}, "
+      f"load average {os.getloadavg()[0]:.1f} at the start")
 print("wall and cpu: the whole process (load, store, analysis, Algorithm 1, JSON); analysis: the tube and pair stages")
 print("(with the store: looking up, reading and decoding included), wall seconds as the summary prints them")
 print(f"{'run':<18}{'wall s':>9}{'cpu s':>9}{'analysis':>9}{'tubes':>7}{'pairs':>9}{'read':>9}{'store MB':>10}"
@@ -99,9 +104,9 @@ print(f"{'run':<18}{'wall s':>9}{'cpu s':>9}{'analysis':>9}{'tubes':>7}{'pairs':
 full = None
 for label, lib, want_tubes, want_pairs in libraries:
     ref_json = os.path.join(WORK, "reference.json")
-    ref_wall, ref_cpu, ref_out = run([SY, "graph", lib, "--json", ref_json])
     out_json = os.path.join(WORK, "stored.json")
-    wall, cpu, out = run([SY, "graph", lib, "--store", store, "--json", out_json])
+    ref_wall, ref_cpu, ref_out = run([SY, "graph", lib] + ([] if args.no_json else ["--json", ref_json]))
+    wall, cpu, out = run([SY, "graph", lib, "--store", store] + ([] if args.no_json else ["--json", out_json]))
     m = re.search(r"computed (\d+) tubes and (\d+) pairs, read (\d+) tubes and (\d+) pairs", out)
     tubes, pairs, read = int(m.group(1)), int(m.group(2)), int(m.group(4))
     stages = lambda text: sum(map(float, re.search(r"time: tubes ([0-9.]+) s, pairs ([0-9.]+) s", text).groups()))
@@ -111,7 +116,10 @@ for label, lib, want_tubes, want_pairs in libraries:
           f"   {ref_wall:.2f}, {ref_cpu:.2f}, {ref_analysis:.2f}")
     if full is None:
         full = (wall, cpu, analysis)
-    if open(ref_json, "rb").read() != open(out_json, "rb").read():
+    summary = lambda text: [l for l in text.splitlines() if l.startswith(("transitions:", "rejected:", "submodes:"))]
+    if args.no_json and summary(out) != summary(ref_out):
+        failures.append(f"{label}: the summary differs from the build without the store")
+    if not args.no_json and open(ref_json, "rb").read() != open(out_json, "rb").read():
         failures.append(f"{label}: the JSON differs from the build without the store")
     if tubes != want_tubes or pairs != want_pairs:
         failures.append(f"{label}: computed {tubes} tubes and {pairs} pairs, expected {want_tubes} and {want_pairs}")
@@ -119,6 +127,7 @@ for label, lib, want_tubes, want_pairs in libraries:
         print(f"{'':<18}{100 * wall / full[0]:8.1f}%{100 * cpu / full[1]:8.1f}%{100 * analysis / full[2]:8.1f}%"
               "  of the full build through the store")
 
+print(f"load average {os.getloadavg()[0]:.1f} at the end")
 for f in failures:
     print("FAIL:", f)
 sys.exit(1 if failures else 0)

@@ -4,6 +4,9 @@ add_executable(switchyard ${SWITCHYARD_CLI_SOURCES})
 target_compile_definitions(switchyard PRIVATE SWITCHYARD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(switchyard PRIVATE switchyard::graph CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb
   switchyard_flags ${SWITCHYARD_ALLOCATOR})
+if(SWITCHYARD_ALLOCATOR STREQUAL "mimalloc")
+  target_compile_definitions(switchyard PRIVATE SWITCHYARD_HAVE_MIMALLOC=1)
+endif()
 # `switchyard paper` needs the helicopter example library; the CLI builds without it.
 if(TARGET switchyard_helicopter)
   target_link_libraries(switchyard PRIVATE switchyard_helicopter)

@@ -8,6 +8,10 @@
 
 #include <tbb/global_control.h>
 
+#ifdef SWITCHYARD_HAVE_MIMALLOC
+#include <mimalloc.h>
+#endif
+
 #ifdef SWITCHYARD_HAVE_MPI
 #include "mpi/graph_mpi.hpp"
 #endif
@@ -105,7 +109,18 @@ int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
 }
 #endif
 
+// A graph build at N = 500 touches about 0.8 GB of fresh memory (the pair results, the graph, the
+// JSON text): with 4 KB pages that is ~220 000 page faults, which on this VM cost more CPU than
+// the stored results' reading. mimalloc's large OS pages (2 MB, transparent huge pages through
+// madvise) cut them to ~28 000 (docs/graph.md, "The incremental store").
+void use_large_pages() {
+#ifdef SWITCHYARD_HAVE_MIMALLOC
+  mi_option_enable(mi_option_large_os_pages);
+#endif
+}
+
 int run_graph(const GraphArgs& a) {
+  use_large_pages();
 #ifdef SWITCHYARD_HAVE_MPI
   const MpiSession mpi;
   if (mpi.active()) return run_graph_mpi(a, mpi);
