@@ -271,6 +271,10 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
     });
   });
   store.put_root(root_label, settings, ids);
+  // The encoded rows (about 70 MB at N = 500) are no longer needed: freed before Algorithm 1
+  // allocates the graph, which then reuses their memory instead of faulting in fresh pages.
+  std::vector<std::string>().swap(enc);
+  std::vector<reach::ModeTube>().swap(tubes);
   const auto t2 = clock::now();
 
   out.built.graph = consistent_graph(library.mode_names(), out.built.pairs, options.graph);
