@@ -216,6 +216,9 @@ struct ResultStore::Impl {
     std::int64_t app = scalar("PRAGMA application_id");
     if (tables == 0 && app == 0) {
       if (ro) throw StoreError(fmt::format("store {}: an empty database, not a switchyard store", path.string()));
+      // 64 KB pages (set before the first table and before WAL, which fix it): a tube is ~0.2 MB
+      // and SQLite reads a blob's overflow pages one by one, so 4 KB pages cost ~50 reads per tube.
+      exec("PRAGMA page_size = 65536");
       exec("PRAGMA journal_mode = WAL");
       write([&] {
         // Another process may have created it since the check above.
