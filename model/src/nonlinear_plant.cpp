@@ -25,8 +25,20 @@ void check_nonlinear_sets(const reach::SetpointMode& sets, Eigen::Index n, Eigen
   if (sets.reference_dim() != m || sets.equilibrium_map.rows() != n || sets.equilibrium_map.cols() != m)
     throw PlantError("mode", fmt::format("expected {} references (R_i and the {} x {} equilibrium map), found R_i in R^{} and a {} x {} map",
                                          m, n, m, sets.reference_dim(), sets.equilibrium_map.rows(), sets.equilibrium_map.cols()));
-  if (sets.dynamics.A.size() != 0 || sets.dynamics.B.size() != 0 || !sets.dynamics.disturbance.empty())
-    throw PlantError("mode", "expected the mode's dynamics empty: they are what nonlinear_regulator_mode computes");
+  if (sets.dynamics.A.size() != 0)
+    throw PlantError("mode", "expected the mode's dynamics.A empty: it is what nonlinear_regulator_mode computes (dynamics.B and "
+                             "its pieces may give an additive disturbance on the tracked rows)");
+  const auto k = static_cast<Eigen::Index>(sets.tracked.size());
+  if (sets.dynamics.B.size() == 0 && !sets.dynamics.disturbance.empty())
+    throw PlantError("mode", "expected dynamics.B (tracked rows x disturbance inputs) with the disturbance pieces");
+  if (sets.dynamics.B.size() != 0) {
+    if (sets.dynamics.B.rows() != k)
+      throw PlantError("mode", fmt::format("expected dynamics.B with one row per tracked coordinate ({}), found {} rows", k,
+                                           sets.dynamics.B.rows()));
+    if (!sets.dynamics.B.allFinite()) throw PlantError("mode", "expected a finite dynamics.B");
+    if (sets.dynamics.disturbance.empty())
+      throw PlantError("mode", "expected disturbance pieces for the additive disturbance dynamics.B");
+  }
   for (Eigen::Index j = 0; j < m; ++j)
     if (!std::isfinite(sets.references.lower()(j)) || !std::isfinite(sets.references.upper()(j)))
       throw PlantError("mode", fmt::format("expected a bounded R_i (the remainder is bounded over all of it), but reference {} is "
@@ -51,7 +63,10 @@ NonlinearRegulator finish_nonlinear(const reach::SetpointMode& sets, const Eigen
     throw PlantError("K", fmt::format("expected the closed-loop Jacobian over the tracked coordinates at x*(r0) to be Hurwitz; {}",
                                       reach::hurwitz_failure_message(hp)));
   reach::SetpointMode base = sets;
-  base.dynamics = reach::ErrorDynamics{A, Eigen::MatrixXd::Zero(k, 0), {}};
+  // An additive disturbance ẋ_T = f_T(x, u) + B w, w ∈ W(t), stays as given: the true error
+  // obeys ė = A e + B w + g(e, r), and the fixed point's tubes carry both.
+  base.dynamics = sets.dynamics.B.size() != 0 ? reach::ErrorDynamics{A, sets.dynamics.B, sets.dynamics.disturbance}
+                                              : reach::ErrorDynamics{A, Eigen::MatrixXd::Zero(k, 0), {}};
   try {
     reach::validate(base);
   } catch (const std::invalid_argument& e) {

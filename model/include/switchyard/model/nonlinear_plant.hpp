@@ -76,11 +76,14 @@ inline Interval whole() { return Interval::whole(); }
 
 }  // namespace detail
 
-/// The mode of the nonlinear closed loop. `sets` gives everything but the dynamics (as for
-/// regulator_mode); R_i must be bounded. The remainder is enclosed on each of
+/// The mode of the nonlinear closed loop. `sets` gives everything but the dynamics' A (as for
+/// regulator_mode); R_i must be bounded. An additive disturbance on the tracked rows,
+/// ẋ_T = f_T(x, u) + B w with w(t) in the pieces W(t), is given as sets.dynamics.B (one row per
+/// tracked coordinate) and sets.dynamics.disturbance; it is kept, and the remainder columns are
+/// appended after it. The remainder is enclosed on each of
 /// reference_splits^M sub-boxes of R_i and the hulls joined (cost: that many evaluations per
 /// region). Throws PlantError: "mode" for sets that do not fit
-/// (dimensions N, M; unbounded R_i; dynamics given), "K" when A is not proven Hurwitz (the
+/// (dimensions N, M; unbounded R_i; dynamics.A given, or B without pieces), "K" when A is not proven Hurwitz (the
 /// controller does not stabilise the linearisation), "plant" when no remainder fixed point is
 /// found (the report names the coordinate and piece that grew) or a tracked row depends on a
 /// free coordinate.
