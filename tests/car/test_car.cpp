@@ -39,11 +39,11 @@ void check_tally(const car::MonteCarloTally& t, std::size_t runs) {
 
 }  // namespace
 
-TEST_CASE("car: the plan right -> left -> fast -> fast_right holds on the nonlinear car (300 Monte Carlo runs)") {
+TEST_CASE("car: the plan right -> left -> medium -> fast -> fast_right holds on the nonlinear car (300 Monte Carlo runs)") {
   const graph::ModeLibrary lib = checked_in();
   const car::PlannedRun plan = overtaking_plan(lib);
   MESSAGE(car::describe(plan, lib));
-  CHECK(plan.modes == std::vector<std::string>{"right", "left", "fast", "fast_right"});
+  CHECK(plan.modes == std::vector<std::string>{"right", "left", "medium", "fast", "fast_right"});
   CHECK(plan.references.front() == Eigen::Vector2d(13.0, 0.0));
   car::MonteCarloOptions o;
   o.runs = 300;

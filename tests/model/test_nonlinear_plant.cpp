@@ -250,3 +250,59 @@ TEST_CASE("nonlinear_regulator_mode: a free coordinate (the position of a veloci
     CHECK(std::string(e.what()).find("free coordinate") != std::string::npos);
   }
 }
+
+TEST_CASE("nonlinear_regulator_mode: an additive disturbance is kept and bounded with the remainder; simulated trajectories under it stay in the regions") {
+  // θ'' = −a sin θ − c θ' + u + w, |w| ≤ 0.3: given as dynamics.B = [0; 1] over (θ, ω).
+  sr::SetpointMode sets = pendulum_sets(0.2);
+  sets.dynamics.B = (Eigen::MatrixXd(2, 1) << 0, 1).finished();
+  sets.dynamics.disturbance = {{INFINITY, Zonotope(Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Constant(1, 1, 0.3))}};
+  const sm::NonlinearRegulator reg = sm::nonlinear_regulator_mode<2, 1, 1>(pendulum, holder, sets, options());
+  REQUIRE(reg.remainder.proven);
+  REQUIRE(reg.mode.dynamics.B.cols() == 2);  // the given column first, then the remainder's
+  CHECK(reg.mode.dynamics.B.col(0) == sets.dynamics.B.col(0));
+  CHECK(reg.mode.dynamics.B.col(1) == Eigen::Vector2d(0, 1));
+  const sm::NonlinearRegulator calm = sm::nonlinear_regulator_mode<2, 1, 1>(pendulum, holder, pendulum_sets(0.2), options());
+  // The disturbance widens the regions (the remainder is taken over larger errors).
+  CHECK(reg.remainder.regions.back()(0).upper() > calm.remainder.regions.back()(0).upper());
+  // Simulation with w switching between ±0.3 every 0.37 s (and constant corners) stays inside.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const auto& ends = reg.remainder.piece_ends;
+  for (int run = 0; run < 60; ++run) {
+    const double r = -0.5 + U(rng), ang = 6.283185307179586 * U(rng);
+    const double rad = 0.2 * (run % 3 == 0 ? 0.999999 : std::sqrt(U(rng)));
+    std::array<double, 2> x{r + rad * std::cos(ang), rad * std::sin(ang)};
+    const double h = 0.002;
+    std::size_t q = 0;
+    for (double t = 0; t < reg.remainder.verified_until; t += h) {
+      while (t >= ends[q]) ++q;
+      const IntervalVector& om = reg.remainder.regions[q];
+      REQUIRE(x[0] - r > om(0).lower());
+      REQUIRE(x[0] - r < om(0).upper());
+      REQUIRE(x[1] > om(1).lower());
+      REQUIRE(x[1] < om(1).upper());
+      const double w = run % 4 == 0 ? 0.3 : run % 4 == 1 ? -0.3 : (static_cast<int>(t / 0.37) % 2 ? 0.3 : -0.3);
+      auto field = [&](const std::array<double, 2>& p) {
+        std::array<double, 2> d = rhs(p, r);
+        d[1] += w;
+        return d;
+      };
+      auto add = [](const std::array<double, 2>& p, const std::array<double, 2>& d, double s) {
+        return std::array<double, 2>{p[0] + s * d[0], p[1] + s * d[1]};
+      };
+      const auto k1 = field(x), k2 = field(add(x, k1, h / 2)), k3 = field(add(x, k2, h / 2)), k4 = field(add(x, k3, h));
+      for (std::size_t i = 0; i < 2; ++i) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    }
+  }
+  // A disturbance matrix that does not fit is refused, naming the mode.
+  sr::SetpointMode bad = sets;
+  const auto build_bad = [&] { (void)sm::nonlinear_regulator_mode<2, 1, 1>(pendulum, holder, bad, options()); };
+  bad.dynamics.B = Eigen::MatrixXd::Zero(3, 1);
+  CHECK_THROWS_WITH_AS(build_bad(), doctest::Contains("one row per tracked coordinate"), sm::PlantError);
+  bad = sets;
+  bad.dynamics.disturbance.clear();
+  CHECK_THROWS_WITH_AS(build_bad(), doctest::Contains("expected disturbance pieces"), sm::PlantError);
+  bad = sets;
+  bad.dynamics.A = Eigen::MatrixXd::Identity(2, 2);
+  CHECK_THROWS_WITH_AS(build_bad(), doctest::Contains("dynamics.A empty"), sm::PlantError);
+}

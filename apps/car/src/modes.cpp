@@ -17,10 +17,15 @@ std::vector<ModeSpec> mode_specs() {
                    Eigen::Vector3d(12.0, -0.6, -0.03), Eigen::Vector3d(14.0, 4.0, 0.03), road_lower, road_upper});
   specs.push_back({"left", "town speed in the left lane (and the change to it from the right lane)", 12.5, 13.5, 3.4, 3.6,
                    Eigen::Vector3d(12.0, -4.0, -0.03), Eigen::Vector3d(14.0, 0.6, 0.03), road_lower, road_upper});
-  specs.push_back({"fast", "fast in the left lane (overtaking), accelerating into it from town speed", 21.0, 23.0, 3.4, 3.6,
-                   Eigen::Vector3d(12.0, -0.6, -0.03), Eigen::Vector3d(24.0, 0.6, 0.03), road_lower, road_upper});
+  specs.push_back({"medium", "medium speed in the left lane, accelerating into it from town speed", 16.5, 17.5, 3.4, 3.6,
+                   Eigen::Vector3d(12.0, -0.5, -0.02), Eigen::Vector3d(18.0, 0.5, 0.02), road_lower, road_upper});
+  specs.push_back({"fast", "fast in the left lane (overtaking), accelerating into it from medium speed", 21.0, 23.0, 3.4, 3.6,
+                   Eigen::Vector3d(16.0, -0.5, -0.02), Eigen::Vector3d(24.0, 0.5, 0.02), road_lower, road_upper});
   specs.push_back({"fast_right", "fast in the right lane (and the change to it from the left lane)", 21.0, 23.0, -0.1, 0.1,
-                   Eigen::Vector3d(20.0, -0.6, -0.03), Eigen::Vector3d(24.0, 4.0, 0.03), road_lower, road_upper});
+                   Eigen::Vector3d(20.0, -0.5, -0.02), Eigen::Vector3d(24.0, 3.9, 0.02), road_lower, road_upper});
+  // Above town speed a softer lateral weight (a slower lane change, smaller headings).
+  for (auto& s : specs)
+    if (s.speed_lower > 15.0) s.error_scale = Eigen::Vector3d(1.0, 4.0, 0.2);
   return specs;
 }
 

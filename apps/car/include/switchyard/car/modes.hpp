@@ -33,7 +33,8 @@ struct ModeSpec {
 };
 
 /// The modes of the example: right and left lane at town speed (each also changes to its lane
-/// from the other), and the same at a fast speed (the left one entered from town speed).
+/// from the other), a medium and a fast speed in the left lane (each entered from the speed
+/// below), and the fast speed in the right lane (entered from the left lane).
 std::vector<ModeSpec> mode_specs();
 
 /// The fixed point's settings, and the library's analysis settings (the same tube).
