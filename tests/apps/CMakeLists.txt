@@ -129,3 +129,16 @@ cli_test(simulate_corners_w "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;
 cli_test(simulate_says_checked "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--from-ref=3" -DCODE=0
   "-DSTDOUT=checked: every stage's X_i along the whole run (the last stage for 10 s after its entry)")
 cli_test(simulate_bad_disturbance "-DARGS=${SY}\;simulate\;${EX}\;--from\;hold\;--to\;fast\;--disturbance\;gusty" -DCODE=2)
+
+# --- docs/modelling.md's car walk-through: every command run, its shown output checked, every
+# C++ block found in apps/car's sources (tests/apps/modelling_doc.py) ---------------------------
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND TARGET switchyard_car_tool)
+  set(doc_args ${PROJECT_SOURCE_DIR}/docs/modelling.md ${PROJECT_SOURCE_DIR} ${SY} $<TARGET_FILE:switchyard_car_tool>)
+  add_test(NAME cli_modelling_doc COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/modelling_doc.py ${doc_args}
+    ${OUT}/modelling-doc --quick)
+  set_tests_properties(cli_modelling_doc PROPERTIES LABELS "unit;cli")
+  add_test(NAME cli_modelling_doc_long COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/modelling_doc.py ${doc_args}
+    ${OUT}/modelling-doc-long)
+  set_tests_properties(cli_modelling_doc_long PROPERTIES LABELS "long;cli" TIMEOUT 1800)
+endif()

@@ -39,7 +39,7 @@ def norm(s):
 
 
 def main():
-    doc, src, sy, tool, work = sys.argv[1:6]
+    doc, src, sy, tool, work = (os.path.abspath(a) for a in sys.argv[1:6])
     quick = "--quick" in sys.argv[6:]
     text = section(open(doc, encoding="utf-8").read())
     failures = []

@@ -9,8 +9,9 @@ namespace switchyard::car {
 
 std::vector<ModeSpec> mode_specs() {
   // The road: two lanes 3.5 m wide, the right lane's centre at y = 0, edges at -1.75 and 5.25;
-  // X_i keeps the car's centre 0.15 m inside them. Every mode's S_i is a box of errors about
-  // x*(r); a lane mode's box reaches over the other lane so that it also performs the change.
+  // X_i keeps the car's centre 0.15 m inside them. Every mode's S_i is a box over the speed
+  // (fixed: the speeds it is entered from) and the lateral errors about y_ref; a lane mode's box
+  // reaches over the other lane so that it also performs the change.
   const Eigen::Vector3d road_lower(5.0, -1.6, -0.4), road_upper(30.0, 5.1, 0.4);
   std::vector<ModeSpec> specs;
   specs.push_back({"right", "town speed in the right lane (and the change to it from the left lane)", 12.5, 13.5, -0.1, 0.1,
