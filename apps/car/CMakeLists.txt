@@ -12,5 +12,9 @@ target_compile_definitions(switchyard_car PRIVATE SWITCHYARD_CAR_SOURCE_DIR="${C
 # `switchyard_car_tool write-library [PATH] | modes | monte-carlo ...`
 add_executable(switchyard_car_tool tool/main.cpp)
 target_link_libraries(switchyard_car_tool PRIVATE switchyard_car switchyard_flags fmt::fmt)
+if(TARGET switchyard_render)
+  target_link_libraries(switchyard_car_tool PRIVATE switchyard::render)
+  target_compile_definitions(switchyard_car_tool PRIVATE SWITCHYARD_HAVE_RENDER)
+endif()
 
 switchyard_header_check(switchyard_car)

@@ -71,6 +71,42 @@ std::vector<reach::Stage> stages_of(const PlannedRun& run, const MonteCarloOptio
   return stages;
 }
 
+/// Run i of a Monte Carlo: x0 uniform in the open box S_first(r0) (a boundary_fraction of them
+/// with one coordinate 1e-9, relative, inside a face), and w drawn afresh every
+/// disturbance_hold seconds, uniform in W or (corner runs) at a corner. Deterministic in
+/// (seed, i).
+std::vector<reach::Stage> random_run(const PlannedRun& run, const MonteCarloOptions& o, std::size_t i,
+                                     std::shared_ptr<Eigen::Vector3d> worst, Eigen::Vector4d& x0, bool& on_face) {
+  const ModeSpec& first = spec_of(run.modes.front());
+  const Eigen::Vector2d r0 = run.references.front();
+  const std::size_t switches = run.modes.size() - 1;
+  std::mt19937_64 rng(o.seed * 1000003ULL + i);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Eigen::Vector3d e;
+  for (int c = 0; c < 3; ++c) e(c) = first.initial_lower(c) + U(rng) * (first.initial_upper(c) - first.initial_lower(c));
+  on_face = U(rng) < o.boundary_fraction;
+  if (on_face) {
+    const int c = static_cast<int>(U(rng) * 3.0) % 3;
+    const double lo = first.initial_lower(c), hi = first.initial_upper(c), eps = 1e-9 * (hi - lo);
+    e(c) = U(rng) < 0.5 ? lo + eps : hi - eps;
+  }
+  x0 = Eigen::Vector4d(0.0, e(0), r0(1) + e(1), e(2));
+  const bool corners = U(rng) < o.corner_fraction;
+  const std::size_t pieces =
+      static_cast<std::size_t>(std::ceil((o.max_stage_duration * static_cast<double>(switches) + o.final_dwell) / o.disturbance_hold)) + 2;
+  auto ws = std::make_shared<std::vector<Eigen::Vector2d>>(pieces);
+  for (auto& w : *ws) {
+    const double a = corners ? (U(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * U(rng) - 1.0;
+    const double b = corners ? (U(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * U(rng) - 1.0;
+    w = Eigen::Vector2d(a * o.disturbance.speed, b * o.disturbance.lateral);
+  }
+  const double hold = o.disturbance_hold;
+  return stages_of(run, o, [ws, hold](double t) {
+    const auto k = static_cast<std::size_t>(std::max(0.0, t) / hold);
+    return (*ws)[std::min(k, ws->size() - 1)];
+  }, worst);
+}
+
 reach::SimulationOptions simulation_options(bool record) {
   reach::SimulationOptions s;
   s.output_step = 0.02;
@@ -130,8 +166,6 @@ MonteCarloTally monte_carlo(const graph::ModeLibrary& library, const PlannedRun&
   if (run.modes.empty()) throw std::invalid_argument("monte_carlo: an empty plan");
   for (const auto& name : run.modes) (void)library.index_of(name);
   const auto t0 = std::chrono::steady_clock::now();
-  const ModeSpec& first = spec_of(run.modes.front());
-  const Eigen::Vector2d r0 = run.references.front();
   const std::size_t switches = run.modes.size() - 1;
   MonteCarloTally tally;
   tally.runs = o.runs;
@@ -139,35 +173,10 @@ MonteCarloTally monte_carlo(const graph::ModeLibrary& library, const PlannedRun&
   tally.switch_max.assign(switches, 0.0);
   std::mutex mu;
   tbb::parallel_for(std::size_t{0}, o.runs, [&](std::size_t i) {
-    std::mt19937_64 rng(o.seed * 1000003ULL + i);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
-    // x0: uniform in the open box S_first(r0); a boundary_fraction of them with one coordinate
-    // 1e-9 (relative) inside a face.
-    Eigen::Vector3d e;
-    for (int c = 0; c < 3; ++c) e(c) = first.initial_lower(c) + U(rng) * (first.initial_upper(c) - first.initial_lower(c));
-    const bool on_face = U(rng) < o.boundary_fraction;
-    if (on_face) {
-      const int c = static_cast<int>(U(rng) * 3.0) % 3;
-      const double lo = first.initial_lower(c), hi = first.initial_upper(c), eps = 1e-9 * (hi - lo);
-      e(c) = U(rng) < 0.5 ? lo + eps : hi - eps;
-    }
-    const Eigen::Vector4d x0(0.0, e(0), r0(1) + e(1), e(2));
-    // w: a fresh draw every disturbance_hold seconds, uniform in W or (corner runs) at a corner.
-    const bool corners = U(rng) < o.corner_fraction;
-    const std::size_t pieces =
-        static_cast<std::size_t>(std::ceil((o.max_stage_duration * static_cast<double>(switches) + o.final_dwell) / o.disturbance_hold)) + 2;
-    auto ws = std::make_shared<std::vector<Eigen::Vector2d>>(pieces);
-    for (auto& w : *ws) {
-      const double a = corners ? (U(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * U(rng) - 1.0;
-      const double b = corners ? (U(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * U(rng) - 1.0;
-      w = Eigen::Vector2d(a * o.disturbance.speed, b * o.disturbance.lateral);
-    }
-    const double hold = o.disturbance_hold;
     auto worst = std::make_shared<Eigen::Vector3d>(Eigen::Vector3d::Constant(1e300));
-    const auto stages = stages_of(run, o, [ws, hold](double t) {
-      const auto k = static_cast<std::size_t>(std::max(0.0, t) / hold);
-      return (*ws)[std::min(k, ws->size() - 1)];
-    }, worst);
+    bool on_face = false;
+    Eigen::Vector4d x0;
+    const auto stages = random_run(run, o, i, worst, x0, on_face);
     const reach::SimulationResult res = reach::simulate(stages, Eigen::VectorXd(x0), simulation_options(false));
     const bool ok = res.completed && !res.violation && res.switch_times.size() == switches;
     std::lock_guard<std::mutex> lock(mu);
@@ -200,6 +209,22 @@ std::string describe(const MonteCarloTally& t) {
                    t.min_margin(1), t.min_margin(2));
   if (!t.first_failure.empty()) s += "  first failure: " + t.first_failure + "\n";
   return s;
+}
+
+}  // namespace switchyard::car
+
+namespace switchyard::car {
+
+std::vector<reach::SimulationResult> sample_runs(const PlannedRun& run, std::size_t count, const MonteCarloOptions& options) {
+  std::vector<reach::SimulationResult> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    auto worst = std::make_shared<Eigen::Vector3d>(Eigen::Vector3d::Constant(1e300));
+    bool on_face = false;
+    Eigen::Vector4d x0;
+    const auto stages = random_run(run, options, i, worst, x0, on_face);
+    out.push_back(reach::simulate(stages, Eigen::VectorXd(x0), simulation_options(true)));
+  }
+  return out;
 }
 
 }  // namespace switchyard::car

@@ -64,7 +64,11 @@ struct MonteCarloTally {
 MonteCarloTally monte_carlo(const graph::ModeLibrary& library, const PlannedRun& run, const MonteCarloOptions& options = {});
 std::string describe(const MonteCarloTally& tally);
 
-/// One recorded run (for the figures): from x0 with w(t) = the given constant.
+/// The first `count` runs of monte_carlo(…, options) (the same initial states and disturbances),
+/// recorded every 0.02 s (for the figures).
+std::vector<reach::SimulationResult> sample_runs(const PlannedRun& run, std::size_t count, const MonteCarloOptions& options = {});
+
+/// One recorded run (for the tests): from x0 with w(t) = the given constant.
 reach::SimulationResult simulate_plan(const PlannedRun& run, const Eigen::Vector4d& x0, const Eigen::Vector2d& w,
                                       const MonteCarloOptions& options = {});
 
