@@ -51,7 +51,7 @@ Eigen::MatrixXd place_poles(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
   const Eigen::Index n = A.rows();
   if (n < 1 || A.cols() != n) throw std::invalid_argument(fmt::format("place_poles: expected A square, n >= 1, found {} x {}", A.rows(), A.cols()));
   if (B.rows() != n || B.cols() != 1)
-    throw std::invalid_argument(fmt::format("place_poles: expected B {} x 1 (Ackermann's formula is single-input; use lqr for "
+    throw std::invalid_argument(fmt::format("place_poles: expected B {} x 1 (Ackermann's formula is single-input; use place_poles_multi or lqr for "
                                             "several inputs), found {} x {}",
                                             n, B.rows(), B.cols()));
   if (static_cast<Eigen::Index>(poles.size()) != n)

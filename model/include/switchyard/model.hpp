@@ -9,4 +9,5 @@
 #include <switchyard/model/nonlinear_plant.hpp>
 #include <switchyard/model/plant_error.hpp>
 #include <switchyard/model/pole_placement.hpp>
+#include <switchyard/model/pole_placement_multi.hpp>
 #include <switchyard/model/remainder_fixed_point.hpp>

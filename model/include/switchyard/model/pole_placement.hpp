@@ -3,8 +3,8 @@
 //     K = e_nᵀ C⁻¹ φ(A),   C = [B, AB, ..., A^{n−1} B],   φ(s) = Π (s − p_i),
 // so that A − B K has the characteristic polynomial φ.
 //
-// Limits (documented in docs/modelling.md, "Gains"): one input only (for several inputs use lqr,
-// or place the poles of each decoupled chain, as the helicopter does); C must be invertible
+// Limits (documented in docs/modelling.md, "Gains"): one input only (for several inputs use
+// place_poles_multi, pole_placement_multi.hpp, or lqr); C must be invertible
 // (the plant controllable) and is ill-conditioned for larger n: the placement is refused when
 // cond₁(C) exceeds 1e12, and in any case the gain is checked afterwards (A − B K proven Hurwitz
 // when every requested pole has a negative real part).
