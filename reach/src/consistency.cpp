@@ -10,7 +10,7 @@
 #include "explain_detail.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
-#include "row_order.hpp"
+#include "point_scan.hpp"
 
 namespace switchyard::reach {
 namespace detail {
@@ -195,15 +195,10 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
   {
     RoundUpward up;
     if (ask.linear_equilibrium && ask.witnesses && table.eq_fast) {
-      // x*(r_i) ∈ S_i(r_i) (every row of eq_in) and outside the closure of S_j(r_j) (some row
-      // of eq_out): with w ≡ 0 admissible the equilibrium's trajectory never enters.
-      Eigen::Index first = 0;
-      const bool eq_inside = all_rows_hold(table.eq_in.rows(), first, [&](Eigen::Index q) {
-        return row_holds(table.eq_in, q, ri.data(), rj.data());
-      });
-      first = 0;
-      if (eq_inside && some_row(table.eq_out.rows(), first,
-                                [&](Eigen::Index q) { return row_holds(table.eq_out, q, ri.data(), rj.data()); })) {
+      // The table's linear rows of the equilibrium witness, as the grid of analyse_pair tests them.
+      EquilibriumRows eq(table);
+      eq.reset(ri.data());
+      if (eq.never_enters(rj.data())) {
         res.verdict = Consistency::NotConsistent;
         if (ask.reasons) {
           res.reason = fmt::format("the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, stays "

@@ -5,6 +5,7 @@
 #include <switchyard/reach/pair_analysis.hpp>
 
 #include "pair_table.hpp"
+#include "point_scan.hpp"
 
 namespace switchyard::reach::detail {
 void check_pair_inputs(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube, const char* who);

@@ -15,6 +15,7 @@
 
 #include "../../reach/src/fast_paths.hpp"
 #include "../../reach/src/pair_table.hpp"
+#include "../../reach/src/point_scan.hpp"
 
 using namespace switchyard;
 using namespace switchyard::graph;
