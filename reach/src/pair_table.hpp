@@ -187,6 +187,8 @@ struct TubeCache {
 
 /// A content fingerprint of a mode (cache keys): its name and every number a table depends on.
 std::string fingerprint(const SetpointMode& m);
+/// A content hash of a set (every number of every block).
+std::uint64_t content_hash(const ProductSet& s);
 
 /// The tube's AxisSamples (computed on first use; thread-safe).
 const AxisSamples& axis_samples(const ModeTube& tube);

@@ -207,4 +207,9 @@ bool EquilibriumRows::never_enters(const double* rj) {
   });
 }
 
+FastPaths& fast_paths() {
+  thread_local FastPaths p;
+  return p;
+}
+
 }  // namespace switchyard::reach::detail
