@@ -80,26 +80,16 @@ std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, con
   if (!tube.zero_disturbance_admissible) return std::nullopt;
   // The same r_i box comes back for every target of a graph build: its answer is kept in the
   // tube's cache, by the content of `from` and the box.
-  const std::pair<std::string, std::vector<double>> key{
+  std::pair<std::string, std::vector<double>> key{
       fingerprint(from), [&] {
         std::vector<double> v(ri_lo.data(), ri_lo.data() + ri_lo.size());
         v.insert(v.end(), ri_hi.data(), ri_hi.data() + ri_hi.size());
         return v;
       }()};
-  std::optional<bool> in_base;
-  if (tube.cache) {
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    auto it = tube.cache->equilibrium_in_base.find(key);
-    if (it != tube.cache->equilibrium_in_base.end()) in_base = it->second;
-  }
-  if (!in_base) {
-    in_base = equilibrium_in_base(from, ri_lo, ri_hi);
-    if (tube.cache) {
-      std::lock_guard<std::mutex> lock(tube.cache->mutex);
-      tube.cache->equilibrium_in_base.emplace(std::move(key), *in_base);
-    }
-  }
-  if (!*in_base) return std::nullopt;
+  const bool in_base = tube.cache ? tube.cache->find_or_make(tube.cache->equilibrium_in_base, std::move(key),
+                                                             [&] { return equilibrium_in_base(from, ri_lo, ri_hi); })
+                                  : equilibrium_in_base(from, ri_lo, ri_hi);
+  if (!in_base) return std::nullopt;
   // x*_T(r_i) outside the closure of S_j(r_j): some outer row a·x_T + ar·r_j > b, in intervals.
   // Only lower bounds are needed: the interval sums of affine_over_box, written out in one
   // downward-rounding scope (upper ends as −lower(−x)), the same operations in the same order as

@@ -118,15 +118,11 @@ std::shared_ptr<DirectionRows> direction_rows_from(const ModeTube& tube, const A
 // threads may both compute them, the values are the same).
 std::shared_ptr<const DirectionRows> cached_direction_rows(const ModeTube& tube, const AxisSamples& ax, bool segments,
                                                            const Eigen::VectorXd& a, Eigen::Index mi) {
-  auto key = std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size()));
-  {
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    auto it = tube.cache->directions.find(key);
-    if (it != tube.cache->directions.end()) return it->second;
-  }
-  std::shared_ptr<const DirectionRows> D = direction_rows_from(tube, ax, segments, a, mi);
-  std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  return tube.cache->directions.emplace(std::move(key), std::move(D)).first->second;
+  return tube.cache->find_or_make(tube.cache->directions,
+                                  std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size())),
+                                  [&]() -> std::shared_ptr<const DirectionRows> {
+                                    return direction_rows_from(tube, ax, segments, a, mi);
+                                  });
 }
 
 // The direction rows of several directions in one pass over the samples, from the sets
@@ -190,27 +186,18 @@ std::vector<std::shared_ptr<const DirectionRows>> DirectionSource::cached_stream
   std::vector<std::shared_ptr<const DirectionRows>> out(dirs.size());
   std::vector<Eigen::VectorXd> missing;
   std::vector<std::size_t> where;
-  {
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    for (std::size_t q = 0; q < dirs.size(); ++q) {
-      auto it = tube.cache->directions.find({segments, std::vector<double>(dirs[q].data(), dirs[q].data() + dirs[q].size())});
-      if (it != tube.cache->directions.end()) {
-        out[q] = it->second;
-      } else {
-        missing.push_back(dirs[q]);
-        where.push_back(q);
-      }
+  auto key = [&](const Eigen::VectorXd& a) { return std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size())); };
+  for (std::size_t q = 0; q < dirs.size(); ++q) {
+    if (auto known = tube.cache->find(tube.cache->directions, key(dirs[q]))) {
+      out[q] = std::move(*known);
+    } else {
+      missing.push_back(dirs[q]);
+      where.push_back(q);
     }
   }
   if (missing.empty()) return out;
   const auto made = streamed_direction_rows(tube, base, segments, missing, mi);
-  std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  for (std::size_t u = 0; u < made.size(); ++u) {
-    const Eigen::VectorXd& a = missing[u];
-    out[where[u]] =
-        tube.cache->directions.emplace(std::make_pair(segments, std::vector<double>(a.data(), a.data() + a.size())), made[u])
-            .first->second;
-  }
+  for (std::size_t u = 0; u < made.size(); ++u) out[where[u]] = tube.cache->put(tube.cache->directions, key(missing[u]), made[u]);
   return out;
 }
 

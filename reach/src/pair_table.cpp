@@ -318,9 +318,7 @@ std::shared_ptr<const PairTable> build_pair_table(const SetpointMode& from, cons
 
 void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
   if (!tube.cache) return;
-  const std::string key = fingerprint(from) + "|" + fingerprint(to);
-  std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  tube.cache->tables.erase(key);
+  tube.cache->erase(tube.cache->tables, fingerprint(from) + "|" + fingerprint(to));
 }
 
 std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const SetpointMode& to) {
@@ -341,67 +339,42 @@ std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const Set
   return T;
 }
 
-std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
-  if (!tube.cache) throw std::invalid_argument("consistency: the tube was not computed by mode_tube");
-  const std::string key = fingerprint(from) + "|" + fingerprint(to);
-  {
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    auto it = tube.cache->tables.find(key);
-    if (it != tube.cache->tables.end()) return it->second;
-  }
-  // States of S_i already in S_j need no tube: when the rest is one box part, start from it.
-  std::shared_ptr<PairTable> table;
+namespace {
+
+// The table of (from, to) as pair_table caches it. States of S_i already in S_j need no tube:
+// when the rest is one box part, the table starts from it (a split table). Its tube differs
+// from this one in the initial set only: the same maps. Targets whose rest parts are equal
+// (many, in a large library) share that tube, its rows and its X_i rows. The X_i rows depend on
+// the tube, on `from` and on mj only (their r_j columns are zero): one copy (with its
+// XFailureCache) serves all of the tube's tables with that mj. (A structural or unsupported
+// table has none: it must not stand for the tube's X_i rows.)
+std::shared_ptr<const PairTable> make_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
   std::string note;
-  if (auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
-                               to.references.upper(), note)) {
-    // Its tube differs from this one in the initial set only: the same maps. Targets whose rest
-    // parts are equal (many, in a large library) share that tube, its rows and its X_i rows.
-    const std::string rest_key = fmt::format("{}|{:016x}", fingerprint(from), content_hash(*rest));
-    std::shared_ptr<const ModeTube> part;
-    {
-      std::lock_guard<std::mutex> lock(tube.cache->mutex);
-      auto it = tube.cache->split_tubes.find(rest_key);
-      if (it != tube.cache->split_tubes.end()) part = it->second;
-    }
-    if (!part) {
-      auto made = std::make_shared<const ModeTube>(with_initial_base(tube, from, *rest));
-      std::lock_guard<std::mutex> lock(tube.cache->mutex);
-      part = tube.cache->split_tubes.emplace(rest_key, std::move(made)).first->second;
-    }
-    const std::string x_key = std::to_string(to.reference_dim());
-    std::shared_ptr<const XRows> known_x;
-    {
-      std::lock_guard<std::mutex> lock(part->cache->mutex);
-      auto it = part->cache->x_rows.find(x_key);
-      if (it != part->cache->x_rows.end()) known_x = it->second;
-    }
-    table = build(from, to, *part, true, known_x, &tube);
-    {
-      std::lock_guard<std::mutex> lock(part->cache->mutex);
-      if (table->x) part->cache->x_rows.emplace(x_key, table->x);
-    }
-    table->split = true;
-    table->split_note = std::move(note);
-  } else {
-    // The X_i rows depend on the tube, on `from` and on mj only (their r_j columns are zero):
-    // one copy (with its XFailureCache) serves all of the tube's unsplit tables with that mj.
+  auto rest = outside_part(from, to, from.references.lower(), from.references.upper(), to.references.lower(),
+                           to.references.upper(), note);
+  if (!rest) {
     const std::string x_key = fingerprint(from) + "|" + std::to_string(to.reference_dim());
-    std::shared_ptr<const XRows> known_x;
-    {
-      std::lock_guard<std::mutex> lock(tube.cache->mutex);
-      auto it = tube.cache->x_rows.find(x_key);
-      if (it != tube.cache->x_rows.end()) known_x = it->second;
-    }
-    table = build(from, to, tube, true, known_x);
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    // (a structural or unsupported table has none: it must not stand for the tube's X_i rows)
-    if (table->x) tube.cache->x_rows.emplace(x_key, table->x);
+    auto table = build(from, to, tube, true, tube.cache->find(tube.cache->x_rows, x_key).value_or(nullptr));
+    if (table->x) tube.cache->put(tube.cache->x_rows, x_key, table->x);
+    return table;
   }
-  std::lock_guard<std::mutex> lock(tube.cache->mutex);
-  auto [it, inserted] = tube.cache->tables.emplace(key, std::move(table));
-  (void)inserted;
-  return it->second;
+  const std::shared_ptr<const ModeTube> part = tube.cache->find_or_make(
+      tube.cache->split_tubes, fmt::format("{}|{:016x}", fingerprint(from), content_hash(*rest)),
+      [&] { return std::make_shared<const ModeTube>(with_initial_base(tube, from, *rest)); });
+  const std::string x_key = std::to_string(to.reference_dim());
+  auto table = build(from, to, *part, true, part->cache->find(part->cache->x_rows, x_key).value_or(nullptr), &tube);
+  if (table->x) part->cache->put(part->cache->x_rows, x_key, table->x);
+  table->split = true;
+  table->split_note = std::move(note);
+  return table;
 }
 
+}  // namespace
+
+std::shared_ptr<const PairTable> pair_table(const SetpointMode& from, const SetpointMode& to, const ModeTube& tube) {
+  if (!tube.cache) throw std::invalid_argument("consistency: the tube was not computed by mode_tube");
+  return tube.cache->find_or_make(tube.cache->tables, fingerprint(from) + "|" + fingerprint(to),
+                                  [&] { return make_table(from, to, tube); });
+}
 
 }  // namespace switchyard::reach::detail

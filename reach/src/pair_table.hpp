@@ -183,6 +183,33 @@ struct TubeCache {
   std::map<std::string, std::shared_ptr<const ModeTube>> split_tubes;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
+
+  /// The entry of `key` in `map` (one of the maps above), if any.
+  template <class Map>
+  std::optional<typename Map::mapped_type> find(const Map& map, const typename Map::key_type& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = map.find(key);
+    if (it == map.end()) return std::nullopt;
+    return it->second;
+  }
+  /// Stores value under key unless an entry is there; returns the entry kept.
+  template <class Map>
+  typename Map::mapped_type put(Map& map, typename Map::key_type key, typename Map::mapped_type value) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return map.emplace(std::move(key), std::move(value)).first->second;
+  }
+  template <class Map>
+  void erase(Map& map, const typename Map::key_type& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    map.erase(key);
+  }
+  /// find, else make() outside the lock and put: two threads may both make the value (the same
+  /// one: every cached value is a function of its key), both get the first stored.
+  template <class Map, class Make>
+  typename Map::mapped_type find_or_make(Map& map, typename Map::key_type key, Make&& make) {
+    if (auto known = find(map, key)) return *known;
+    return put(map, std::move(key), make());
+  }
 };
 
 /// A content fingerprint of a mode (cache keys): its name and every number a table depends on.
