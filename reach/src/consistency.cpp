@@ -10,7 +10,7 @@
 #include "explain_detail.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
-#include "row_order.hpp"
+#include "point_scan.hpp"
 
 namespace switchyard::reach {
 namespace detail {
@@ -80,26 +80,16 @@ std::optional<std::string> equilibrium_witness_box(const SetpointMode& from, con
   if (!tube.zero_disturbance_admissible) return std::nullopt;
   // The same r_i box comes back for every target of a graph build: its answer is kept in the
   // tube's cache, by the content of `from` and the box.
-  const std::pair<std::string, std::vector<double>> key{
+  std::pair<std::string, std::vector<double>> key{
       fingerprint(from), [&] {
         std::vector<double> v(ri_lo.data(), ri_lo.data() + ri_lo.size());
         v.insert(v.end(), ri_hi.data(), ri_hi.data() + ri_hi.size());
         return v;
       }()};
-  std::optional<bool> in_base;
-  if (tube.cache) {
-    std::lock_guard<std::mutex> lock(tube.cache->mutex);
-    auto it = tube.cache->equilibrium_in_base.find(key);
-    if (it != tube.cache->equilibrium_in_base.end()) in_base = it->second;
-  }
-  if (!in_base) {
-    in_base = equilibrium_in_base(from, ri_lo, ri_hi);
-    if (tube.cache) {
-      std::lock_guard<std::mutex> lock(tube.cache->mutex);
-      tube.cache->equilibrium_in_base.emplace(std::move(key), *in_base);
-    }
-  }
-  if (!*in_base) return std::nullopt;
+  const bool in_base = tube.cache ? tube.cache->find_or_make(tube.cache->equilibrium_in_base, std::move(key),
+                                                             [&] { return equilibrium_in_base(from, ri_lo, ri_hi); })
+                                  : equilibrium_in_base(from, ri_lo, ri_hi);
+  if (!in_base) return std::nullopt;
   // x*_T(r_i) outside the closure of S_j(r_j): some outer row a·x_T + ar·r_j > b, in intervals.
   // Only lower bounds are needed: the interval sums of affine_over_box, written out in one
   // downward-rounding scope (upper ends as −lower(−x)), the same operations in the same order as
@@ -195,15 +185,10 @@ ConsistencyResult decide(const SetpointMode& from, const SetpointMode& to, const
   {
     RoundUpward up;
     if (ask.linear_equilibrium && ask.witnesses && table.eq_fast) {
-      // x*(r_i) ∈ S_i(r_i) (every row of eq_in) and outside the closure of S_j(r_j) (some row
-      // of eq_out): with w ≡ 0 admissible the equilibrium's trajectory never enters.
-      Eigen::Index first = 0;
-      const bool eq_inside = all_rows_hold(table.eq_in.rows(), first, [&](Eigen::Index q) {
-        return row_holds(table.eq_in, q, ri.data(), rj.data());
-      });
-      first = 0;
-      if (eq_inside && some_row(table.eq_out.rows(), first,
-                                [&](Eigen::Index q) { return row_holds(table.eq_out, q, ri.data(), rj.data()); })) {
+      // The table's linear rows of the equilibrium witness, as the grid of analyse_pair tests them.
+      EquilibriumRows eq(table);
+      eq.reset(ri.data());
+      if (eq.never_enters(rj.data())) {
         res.verdict = Consistency::NotConsistent;
         if (ask.reasons) {
           res.reason = fmt::format("the equilibrium x*(r_{0}) lies in S_{0}(r_{0}) and, with w = 0 admissible, stays "

@@ -183,10 +183,39 @@ struct TubeCache {
   std::map<std::string, std::shared_ptr<const ModeTube>> split_tubes;
   std::once_flag axis_once;
   std::unique_ptr<const AxisSamples> axis;
+
+  /// The entry of `key` in `map` (one of the maps above), if any.
+  template <class Map>
+  std::optional<typename Map::mapped_type> find(const Map& map, const typename Map::key_type& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = map.find(key);
+    if (it == map.end()) return std::nullopt;
+    return it->second;
+  }
+  /// Stores value under key unless an entry is there; returns the entry kept.
+  template <class Map>
+  typename Map::mapped_type put(Map& map, typename Map::key_type key, typename Map::mapped_type value) {
+    std::lock_guard<std::mutex> lock(mutex);
+    return map.emplace(std::move(key), std::move(value)).first->second;
+  }
+  template <class Map>
+  void erase(Map& map, const typename Map::key_type& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    map.erase(key);
+  }
+  /// find, else make() outside the lock and put: two threads may both make the value (the same
+  /// one: every cached value is a function of its key), both get the first stored.
+  template <class Map, class Make>
+  typename Map::mapped_type find_or_make(Map& map, typename Map::key_type key, Make&& make) {
+    if (auto known = find(map, key)) return *known;
+    return put(map, std::move(key), make());
+  }
 };
 
 /// A content fingerprint of a mode (cache keys): its name and every number a table depends on.
 std::string fingerprint(const SetpointMode& m);
+/// A content hash of a set (every number of every block).
+std::uint64_t content_hash(const ProductSet& s);
 
 /// The tube's AxisSamples (computed on first use; thread-safe).
 const AxisSamples& axis_samples(const ModeTube& tube);
@@ -206,76 +235,5 @@ void drop_pair_table(const SetpointMode& from, const SetpointMode& to, const Mod
 /// Only what needs no tube samples: the structural and unsupported flags and the outer rows of
 /// S_j (out_a, out_ar, out_b), for the quick rejections before the full table is built.
 std::shared_ptr<const PairTable> outer_table(const SetpointMode& from, const SetpointMode& to);
-
-/// Evaluates one row with upward rounding; r_i, r_j as raw pointers (sizes mi, mj).
-bool row_holds(const LinearRows& rows, Eigen::Index row, const double* ri, const double* rj);
-/// row_holds in two steps, for many r_j at one r_i: the sum of the r_i terms, then the row from
-/// it (the same sums in the same order as row_holds, so the same answers).
-double row_ri_part(const LinearRows& rows, Eigen::Index row, const double* ri);
-bool row_holds_from(const LinearRows& rows, Eigen::Index row, double ri_part, const double* rj);
-/// Row q of `rows` at sample s, the same way.
-bool row_holds(const SampledRows& rows, std::size_t s, Eigen::Index q, const double* ri, const double* rj);
-
-/// The result of the fast per-point scan.
-struct PointScan {
-  bool entered = false;        // found t* = times[entry_sample]
-  std::size_t entry_sample = 0;
-  std::size_t first_possible = 0;  // first segment not proven disjoint from S_j
-  bool x_failed = false;           // X_i could not be shown on segment x_fail_segment
-  std::size_t x_fail_segment = 0;
-  bool horizon_reached = false;
-};
-
-/// What a scan may skip (the grid of analyse_pair asks for `entered` only).
-struct ScanOptions {
-  /// first_x_failure(t, r_i), computed before (the X_i rows do not involve r_j: one value
-  /// serves every r_j of a grid); null: the scan checks the X_i rows itself.
-  const std::size_t* x_fail = nullptr;
-  /// Compute PointScan::first_possible (a pass over the S_j rows up to the entry).
-  bool first_possible = true;
-};
-
-/// Scans the table for one pair (r_i, r_j) up to the given horizon (seconds). Must be called
-/// with the rounding mode upward (RoundUpward guard), for speed in sweeps.
-PointScan scan_point(const PairTable& t, const double* ri, const double* rj, double horizon,
-                     const ScanOptions& options = {});
-
-/// scan_point's `entered` for many r_j at one r_i (the grid of analyse_pair), with the same
-/// arithmetic and so the same answers: the tube terms of the entry rows at r_i are computed once
-/// per sample, as scan_point computes them, and serve every r_j. Upward rounding, as scan_point.
-class EntryScanner {
- public:
-  /// The per-sample terms live in storage kept by the thread between scanners (thousands of
-  /// samples times the rows, which would cost more to allocate and zero per pair than to
-  /// scan), so a thread holds one EntryScanner at a time (std::logic_error otherwise).
-  explicit EntryScanner(const PairTable& t);
-  ~EntryScanner();
-  EntryScanner(const EntryScanner&) = delete;
-  EntryScanner& operator=(const EntryScanner&) = delete;
-  /// Starts a new r_i (size mi), for which X_i is shown on segments [0, x_fail).
-  void reset(const double* ri, std::size_t x_fail);
-  /// Whether the pair (r_i, rj) enters S_j by the horizon (scan_point(...).entered).
-  bool entered(const double* rj, double horizon);
-
- private:
-  void fill_to(std::size_t s);         // tube terms of samples [0, s]
-  void fill_blocks_to(std::size_t k);  // their lower bounds over blocks [0, k]
-  const PairTable& t_;
-  std::vector<double> ri_;        // r_i
-  std::vector<double> ri_terms_;  // [r_i | |r_i − r0|]
-  std::vector<double> abs_low_;   // lower bounds of |r_i − r0|
-  std::vector<double>& tube_;      // [s * n_in + q]: Σ tube terms + κ of row q at sample s
-  std::vector<double>& block_low_; // [k * n_in + q]: a lower bound of the exact value of that over block k
-  std::vector<double> target_;    // per row q at the current r_j
-  std::vector<double> fail_above_;  // per row q: a block whose lower bound exceeds this fails the row
-  std::size_t filled_ = 0, blocks_ = 0, x_fail_ = 0;
-  std::size_t hint_ = static_cast<std::size_t>(-1);  // the last entry sample found
-  Eigen::Index first_in_ = 0;
-};
-
-/// The first segment of the table on which X_i is not shown for r_i (t.samples − 1 when it is
-/// shown on all of them), as scan_point finds it. Upward rounding, as scan_point.
-/// Segments before `from_segment` are taken as shown (XRows::whole, for r_i in the reference box).
-std::size_t first_x_failure(const PairTable& t, const double* ri, std::size_t from_segment = 0);
 
 }  // namespace switchyard::reach::detail
