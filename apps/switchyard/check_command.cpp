@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <switchyard/graph/assumption1.hpp>
 #include <switchyard/reach/invariance.hpp>
 
 #include "cli.hpp"
@@ -53,14 +54,8 @@ int run_check(const CheckArgs& a) {
     } catch (const std::exception& e) {
       failures[q] = e.what();
     }
-    // Assumption 1 may need a longer tube than the graph's (into the last disturbance piece);
-    // when that one breaks a limit, the assumption is unknown, the library is still fine.
-    const sr::TubeOptions longer = sr::invariance_tube_options(lib.modes[q], o.tube);
-    try {
-      if (tube) invariance[q] = sr::prove_invariance(lib.modes[q], longer.horizon > o.tube.horizon ? sr::mode_tube(lib.modes[q], longer) : *tube);
-    } catch (const std::exception& e) {
-      invariance[q].reason = fmt::format("the tube up to {:.6g} s that the proof needs cannot be computed: {}", longer.horizon, e.what());
-    }
+    // Assumption 1, as graph computes it (the same tube reuse and the same longer tube).
+    if (tube) invariance[q] = sg::mode_assumption1(lib.modes[q], o.tube, &*tube);
     progress(++done, lib.modes.size());
   });
   progress.finish();
@@ -79,9 +74,11 @@ int run_check(const CheckArgs& a) {
                                            : std::string();
     out("assumption 1: {}: {}{}: {}\n", lib.modes[q].name, sr::to_string(r.verdict), where, r.reason);
   }
-  if (unproven > 0)
-    out("assumption 1: not proven for {} of {} modes (the paper assumes it; switchyard does not yet restrict the graph to the proven references)\n",
-        unproven, lib.modes.size());
+  std::size_t part = 0;
+  for (const auto& r : invariance) part += r.verdict == sr::InvarianceVerdict::ProvenOnPart;
+  if (unproven + part > 0)
+    out("assumption 1: proven on part of R_i for {} and nowhere for {} of {} modes: graph and plan use only the proven references{}\n",
+        part, unproven, lib.modes.size(), unproven > 0 ? " (a mode proven nowhere has no transitions and no plan starts or ends in it)" : "");
   return kOk;
 }
 

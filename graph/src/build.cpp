@@ -1,5 +1,7 @@
 #include <switchyard/graph/build.hpp>
 
+#include <switchyard/graph/assumption1.hpp>
+
 #include <atomic>
 #include <chrono>
 
@@ -27,8 +29,11 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   const auto check_cancel = [&] {
     if (reach::cancel_requested(options.cancel)) throw reach::Cancelled("build_graph: cancelled");
   };
+  std::vector<reach::InvarianceResult> assumption1(n);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    if (!reach::cancel_requested(options.cancel)) tubes[i] = reach::mode_tube(library.modes[i], options.tube);
+    if (reach::cancel_requested(options.cancel)) return;
+    tubes[i] = reach::mode_tube(library.modes[i], options.tube);
+    assumption1[i] = mode_assumption1(library.modes[i], options.tube, &tubes[i]);
   });
   check_cancel();
   auto t1 = clock::now();
@@ -55,7 +60,9 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   check_cancel();
   auto t2 = clock::now();
 
+  restrict_to_assumption1(out.pairs, assumption1, library.mode_names());
   out.graph = consistent_graph(library.mode_names(), out.pairs, options.graph);
+  out.graph.assumption1 = std::move(assumption1);
   auto t3 = clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   out.timings = {secs(t0, t1), secs(t1, t2), secs(t2, t3)};

@@ -1,5 +1,7 @@
 #include <switchyard/graph/export.hpp>
 
+#include "assumption1_json.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ostream>
@@ -272,7 +274,7 @@ void emit_graph_json(const ConsistentGraph& g, std::string& out, std::ostream* s
   out += "{\n";
   append_array(o, "modes", g.modes.size(), [&](std::size_t i) {
     out += "    ";
-    out += mode_q[i];
+    append_indented(out, detail::mode_entry_json(g.modes[i], i < g.assumption1.size() ? &g.assumption1[i] : nullptr).dump(2), 4);
   });
   append_array(o, "transitions", g.transitions.size(), [&](std::size_t t) {
     const Transition& x = g.transitions[t];

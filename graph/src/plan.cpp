@@ -8,6 +8,8 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string_view>
+#include <tuple>
 
 #include <boost/graph/breadth_first_search.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
@@ -177,11 +179,32 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     res.message = fmt::format("the target reference {} is outside R_{} = {}", format_vector(*req.to_ref), g.modes[req.to], format_box(RF));
     return res;
   }
+  // Assumption 1 (graph/assumption1.hpp): a plan neither starts, passes through nor ends at a
+  // reference for which the mode is not proven to keep its trajectories in X_i. The
+  // transitions are restricted already; the user's references and the ends are checked here.
+  if (!g.assumption1.empty()) {
+    for (const auto& [mode, ref, what] : {std::tuple{req.from, &req.from_ref, "start"}, std::tuple{req.to, &req.to_ref, "target"}}) {
+      const reach::InvarianceResult& a1 = g.assumption1.at(mode);
+      if (!a1.references) {
+        res.status = PlanStatus::NoPath;
+        res.message = fmt::format("Assumption 1 is not proven for mode {} for any reference, so no plan may {} in it ({})", g.modes[mode],
+                                  std::string_view(what) == "start" ? "start" : "end", a1.reason);
+        return res;
+      }
+      if (*ref && !box_contains(*a1.references, **ref)) {
+        res.status = PlanStatus::BadReference;
+        res.message = fmt::format("the {} reference {} is outside {}, where Assumption 1 is proven for mode {} ({}: {})", what,
+                                  format_vector(**ref), format_box(*a1.references), g.modes[mode], reach::to_string(a1.verdict), a1.reason);
+        return res;
+      }
+    }
+  }
   // Zero switches: already in the target mode.
   if (req.from == req.to && (!req.from_ref || !req.to_ref || *req.from_ref == *req.to_ref)) {
     Plan p;
-    const Eigen::VectorXd r = req.from_ref ? *req.from_ref : req.to_ref ? *req.to_ref : choose_reference(RS);
-    p.steps.push_back({req.from, r, RS});
+    const Box& allowed = g.assumption1.empty() ? RS : *g.assumption1[req.from].references;
+    const Eigen::VectorXd r = req.from_ref ? *req.from_ref : req.to_ref ? *req.to_ref : choose_reference(allowed);
+    p.steps.push_back({req.from, r, allowed});
     res.status = PlanStatus::Found;
     res.plan = std::move(p);
     return res;

@@ -12,6 +12,8 @@
 
 #include <switchyard/graph/stored_build.hpp>
 
+#include <switchyard/graph/assumption1.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -234,6 +236,13 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
       ++out.stats.tubes_read;
     }
   }
+  // Assumption 1 of every mode (graph/assumption1.hpp): on its tube when it was needed above,
+  // else on a fresh one (not stored: a proof costs about one tube).
+  std::vector<reach::InvarianceResult> assumption1(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
+    if (rep[i] == i) assumption1[i] = mode_assumption1(library.modes[i], options.tube, left[i] > 0 ? &tubes[i] : nullptr);
+  });
+  for (std::size_t i = 0; i < n; ++i) assumption1[i] = assumption1[rep[i]];
   const auto t1 = clock::now();
 
   // --- the missing pairs, written as they complete ---------------------------------------
@@ -273,7 +282,9 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
   store.put_root(root_label, settings, ids);
   const auto t2 = clock::now();
 
+  restrict_to_assumption1(out.built.pairs, assumption1, library.mode_names());
   out.built.graph = consistent_graph(library.mode_names(), out.built.pairs, options.graph);
+  out.built.graph.assumption1 = std::move(assumption1);
   const auto t3 = clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   out.built.timings = {secs(t0, t1), secs(t1, t2), secs(t2, t3)};

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include <switchyard/graph/assumption1.hpp>
 #include <switchyard/graph/store_codec.hpp>
 
 namespace switchyard::cli {
@@ -180,7 +181,12 @@ sg::BuiltGraph build_graph_mpi_root(const MpiSession& mpi, const sg::ModeLibrary
   }
   for (int w = 1; w <= workers; ++w) send_work(-1, w);
   const auto t1 = clock::now();
+  // Assumption 1 on rank 0 (one tube per mode; the rows' tubes stay on their ranks).
+  std::vector<reach::InvarianceResult> assumption1(n);
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) { assumption1[i] = sg::mode_assumption1(lib.modes[i], options.tube, nullptr); });
+  sg::restrict_to_assumption1(out.pairs, assumption1, lib.mode_names());
   out.graph = sg::consistent_graph(lib.mode_names(), out.pairs, options.graph);
+  out.graph.assumption1 = std::move(assumption1);
   const auto t2 = clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   out.timings = {0.0, secs(t0, t1), secs(t1, t2)};  // tubes are computed inside the rows

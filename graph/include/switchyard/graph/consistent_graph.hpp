@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <switchyard/reach/invariance.hpp>
 #include <switchyard/reach/pair_analysis.hpp>
 #include <switchyard/sets.hpp>
 
@@ -72,6 +73,10 @@ struct GraphOptions {
 /// a.to_refs ∩ b.from_refs ≠ ∅ (R_j^ij ∩ R_j^jk ≠ ∅: one reference r_j serves both).
 struct ConsistentGraph {
   std::vector<std::string> modes;  ///< names, index = mode index
+  /// Assumption 1 per mode (graph/assumption1.hpp), when the graph was built from a library
+  /// (build_graph, build_graph_stored, MPI): the pairs were restricted to the proven
+  /// references before Algorithm 1. Empty for a graph made from pairs alone.
+  std::vector<reach::InvarianceResult> assumption1;
   std::vector<Transition> transitions;  ///< ordered by (from, to)
   std::vector<Rejection> rejected;      ///< every ordered pair that is not a transition, by (from, to)
 

@@ -9,8 +9,12 @@
 //       piece's set lies inside every earlier piece's set,
 // then a state at T is again a start state whose admissible disturbances are among those of
 // the start, so by time invariance and induction every later state lies in the tube of
-// [0, T], hence in X_i. (a) and (b) are checked for all r of a reference box at once: the tube
-// is Z(t) plus M(t)(r - r0), and the r-part is enclosed as an interval box (outward rounded).
+// [0, T], hence in X_i. (a) and (b) are checked for all r of a reference box at once. (a) is
+// checked face by face of X_i against the tube's support in the face's normal, with the balls of
+// S_i exact (the support of a linear image of a ball is a norm; no box cover of a ball above
+// 2-D) and the r-part exact over the box (reach/src/tube_support.hpp). (b) uses the tube's set
+// at T, where it has shrunk to about the disturbance's limit set, with the r-part enclosed as an
+// interval box (outward rounded).
 
 #include <limits>
 #include <optional>
@@ -24,7 +28,7 @@ namespace switchyard::reach {
 
 enum class InvarianceVerdict {
   Proven,        ///< for every r in R_i
-  ProvenOnPart,  ///< for every r in `references`, a box inside R_i (the largest found)
+  ProvenOnPart,  ///< for every r in `references`, a box inside R_i (the largest found, not proven maximal)
   Unknown,       ///< not proven for any reference box tried (not a proof that it fails)
 };
 
@@ -41,8 +45,8 @@ struct InvarianceResult {
 struct InvarianceOptions {
   /// Unbounded reference coordinates that the tube depends on are tried on [-cap, cap].
   double unbounded_cap = 100.0;
-  /// Halvings of the reference box towards the tube's reference origin before giving up,
-  /// and of the search for the largest proven box between.
+  /// Halvings of the reference box towards the tube's reference origin before giving up, of
+  /// the search for the largest such box, and of each face's push outwards from there.
   int bisections = 12;
 };
 
