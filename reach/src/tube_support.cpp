@@ -64,20 +64,23 @@ ExactInitialSet exact_initial_set(const SetpointMode& mode, const ModeTube& tube
 
 namespace {
 
-using IntervalVec = std::vector<Interval>;
+// Everything below runs inside one RoundUpward guard (SupportTable's constructor): the cheap
+// UpwardInterval instead of Interval, which switches the rounding mode per operation.
+using UI = UpwardInterval;
+using UIVec = std::vector<UI>;
 
-// u = Pᵀ a with P ∈ mid ± rad (elementwise), each entry widened by `widen` (k).
-IntervalVec transposed_product(const Eigen::Ref<const Eigen::MatrixXd>& mid, const Eigen::Ref<const Eigen::MatrixXd>& rad,
+// u = Pᵀ a with P ∈ mid ± rad (elementwise).
+UIVec transposed_product(const Eigen::Ref<const Eigen::MatrixXd>& mid, const Eigen::Ref<const Eigen::MatrixXd>& rad,
                                const Eigen::VectorXd& a) {
   const Eigen::Index k = mid.rows();
-  IntervalVec u(static_cast<std::size_t>(k), Interval(0.0));
+  UIVec u(static_cast<std::size_t>(k), UI(0.0));
   for (Eigen::Index i = 0; i < k; ++i) {
-    Interval s(0.0);
+    UI s(0.0);
     for (Eigen::Index l = 0; l < k; ++l) {
       if (a(l) == 0.0) continue;
       const double r = rad(l, i);
-      const Interval p = r == 0.0 ? Interval(mid(l, i)) : Interval(mid(l, i)) + Interval(-r, r);
-      s += p * Interval(a(l));
+      const UI p = r == 0.0 ? UI(mid(l, i)) : UI(mid(l, i)) + UI(-r, r);
+      s += p * UI(a(l));
     }
     u[static_cast<std::size_t>(i)] = s;
   }
@@ -86,33 +89,40 @@ IntervalVec transposed_product(const Eigen::Ref<const Eigen::MatrixXd>& mid, con
 
 // An interval whose upper end bounds the support h_{Y0}(u) for every u in the interval vector,
 // and w = Eᵀ a + Sᵀ u (the coefficients of r − r0).
-Interval support_of_start(const ModeTube& tube, const ExactInitialSet& y0, const Eigen::VectorXd& a, const IntervalVec& u,
-                          Interval* w) {
-  Interval h(0.0);
-  for (std::size_t i = 0; i < u.size(); ++i) h += u[i] * y0.shift[i];
+UI support_of_start(const ModeTube& tube, const ExactInitialSet& y0, const Eigen::VectorXd& a, const UIVec& u,
+                          UI* w) {
+  UI h(0.0);
+  for (std::size_t i = 0; i < u.size(); ++i) h += u[i] * UI(bn::lower(y0.shift[i]), bn::upper(y0.shift[i]));
   for (const auto& b : y0.balls) {
-    Interval norm2(0.0);
+    // ‖u‖ ≤ sqrt(Σ max|u_l|²), rounded up: plain double arithmetic and std::sqrt under the
+    // upward guard (not the interval sqrt, whose lower end switches the mode through fesetround
+    // and would leave the x87 control word upward after the guard).
+    double norm2 = 0.0;
     for (std::size_t l = 0; l < b.pos.size(); ++l) {
-      const Interval& ui = u[static_cast<std::size_t>(b.pos[l])];
-      h += ui * Interval(b.center(static_cast<Eigen::Index>(l)));
-      norm2 += bn::square(ui);
+      const UI& ui = u[static_cast<std::size_t>(b.pos[l])];
+      h += ui * UI(b.center(static_cast<Eigen::Index>(l)));
+      const double mag = std::max(-bn::lower(ui), bn::upper(ui));
+      norm2 += mag * mag;
     }
-    h += Interval(b.radius) * bn::sqrt(norm2);
+    opaque(norm2);
+    double norm = std::sqrt(norm2);
+    opaque(norm);
+    h += UI(b.radius) * UI(-norm, norm);
   }
   for (const auto& z : y0.zonotopes) {
-    for (std::size_t l = 0; l < z.pos.size(); ++l) h += u[static_cast<std::size_t>(z.pos[l])] * Interval(z.center(static_cast<Eigen::Index>(l)));
+    for (std::size_t l = 0; l < z.pos.size(); ++l) h += u[static_cast<std::size_t>(z.pos[l])] * UI(z.center(static_cast<Eigen::Index>(l)));
     for (Eigen::Index j = 0; j < z.generators.cols(); ++j) {
-      Interval d(0.0);
+      UI d(0.0);
       for (std::size_t l = 0; l < z.pos.size(); ++l)
-        d += u[static_cast<std::size_t>(z.pos[l])] * Interval(z.generators(static_cast<Eigen::Index>(l), j));
+        d += u[static_cast<std::size_t>(z.pos[l])] * UI(z.generators(static_cast<Eigen::Index>(l), j));
       h += bn::abs(d);
     }
   }
   for (Eigen::Index j = 0; j < tube.m; ++j) {
-    Interval wj(0.0);
+    UI wj(0.0);
     for (Eigen::Index i = 0; i < tube.k; ++i) {
-      if (a(i) != 0.0 && tube.E(i, j) != 0.0) wj += Interval(tube.E(i, j)) * Interval(a(i));
-      if (tube.S(i, j) != 0.0) wj += Interval(tube.S(i, j)) * u[static_cast<std::size_t>(i)];
+      if (a(i) != 0.0 && tube.E(i, j) != 0.0) wj += UI(tube.E(i, j)) * UI(a(i));
+      if (tube.S(i, j) != 0.0) wj += UI(tube.S(i, j)) * u[static_cast<std::size_t>(i)];
     }
     w[j] = wj;
   }
@@ -121,15 +131,15 @@ Interval support_of_start(const ModeTube& tube, const ExactInitialSet& y0, const
 
 // An upper bound of a · (co + V) over segment s (centre offset and disturbance part).
 double support_of_rest(const ModeTube& tube, const Eigen::VectorXd& a, std::size_t sample) {
-  Interval rest(0.0);
+  UI rest(0.0);
   for (Eigen::Index i = 0; i < tube.k; ++i) {
     if (a(i) == 0.0) continue;
-    const Interval ai(a(i));
+    const UI ai(a(i));
     const double co_err = tube.center_offset_err(i);
-    rest += ai * (co_err == 0.0 ? Interval(tube.center_offset(i)) : Interval(tube.center_offset(i)) + Interval(-co_err, co_err));
-    rest += ai * Interval(tube.v_center[sample](i));
-    const double box = bn::upper(Interval(sample == 0 ? 0.0 : tube.v_box[sample](i)) + Interval(tube.v_seg_extra[sample](i)));
-    if (box != 0.0) rest += ai * Interval(-box, box);
+    rest += ai * (co_err == 0.0 ? UI(tube.center_offset(i)) : UI(tube.center_offset(i)) + UI(-co_err, co_err));
+    rest += ai * UI(tube.v_center[sample](i));
+    const double box = bn::upper(UI(sample == 0 ? 0.0 : tube.v_box[sample](i)) + UI(tube.v_seg_extra[sample](i)));
+    if (box != 0.0) rest += ai * UI(-box, box);
   }
   return bn::upper(rest);
 }
@@ -141,6 +151,8 @@ SupportTable::SupportTable(const ModeTube& tube, const ExactInitialSet& y0, std:
   const auto m = static_cast<std::size_t>(m_);
   fixed_.resize(segments_ * faces_ * 2);
   w_.resize(segments_ * faces_ * 2 * m, Interval(0.0));
+  std::vector<UI> w(m, UI(0.0));
+  RoundUpward up;
   for (std::size_t s = 0; s < segments_; ++s) {
     const auto extra = tube.phi_seg_extra[s];
     for (std::size_t f = 0; f < faces_; ++f) {
@@ -149,8 +161,9 @@ SupportTable::SupportTable(const ModeTube& tube, const ExactInitialSet& y0, std:
       for (std::size_t e = 0; e < 2; ++e) {
         const std::size_t at = (s * faces_ + f) * 2 + e;
         const auto P = tube.phi(s + e);
-        const Interval h = support_of_start(tube, y0, a, transposed_product(P.mid, extra, a), w_.data() + at * m);
-        fixed_[at] = bn::upper(Interval(rest) + Interval(bn::upper(h)));
+        const UI h = support_of_start(tube, y0, a, transposed_product(P.mid, extra, a), w.data());
+        fixed_[at] = bn::upper(UI(rest) + UI(bn::upper(h)));
+        for (std::size_t j = 0; j < m; ++j) w_[at * m + j] = Interval(bn::lower(w[j]), bn::upper(w[j]));
       }
     }
   }
@@ -160,15 +173,16 @@ double SupportTable::upper(std::size_t segment, std::size_t face, const Box& ref
   const double inf = std::numeric_limits<double>::infinity();
   const auto m = static_cast<std::size_t>(m_);
   double out = -inf;
+  RoundUpward up;
   for (std::size_t e = 0; e < 2; ++e) {
     const std::size_t at = (segment * faces_ + face) * 2 + e;
-    Interval h(fixed_[at]);
+    UpwardInterval h(fixed_[at]);
     for (std::size_t j = 0; j < m; ++j) {
-      const Interval& w = w_[at * m + j];
+      const UpwardInterval w(bn::lower(w_[at * m + j]), bn::upper(w_[at * m + j]));
       if (bn::lower(w) == 0.0 && bn::upper(w) == 0.0) continue;
       const auto ji = static_cast<Eigen::Index>(j);
       if (!std::isfinite(refs.lower()(ji)) || !std::isfinite(refs.upper()(ji))) return inf;
-      h += w * (Interval(refs.lower()(ji), refs.upper()(ji)) - Interval(r0_(ji)));
+      h += w * (UpwardInterval(refs.lower()(ji), refs.upper()(ji)) - UpwardInterval(r0_(ji)));
     }
     out = std::max(out, bn::upper(h));
   }

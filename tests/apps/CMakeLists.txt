@@ -32,6 +32,17 @@ cli_test(check_assumption1 "-DARGS=${SY}\;check\;${EX}" -DCODE=0
   "-DSTDOUT=assumption 1: cruise: proven for r in")
 cli_test(check_assumption1_long_tube "-DARGS=${SY}\;check\;${CMAKE_CURRENT_SOURCE_DIR}/late-disturbance-piece.toml" -DCODE=0
   "-DSTDOUT=assumption 1: hold: unknown: the tube up to 90060 s that the proof needs cannot be computed")
+# Issue 15's vehicle case: fwd's references reach v = 6, its constraint is v < 5.
+set(VEHICLE ${CMAKE_CURRENT_SOURCE_DIR}/vehicle-fwd.toml)
+cli_test(check_assumption1_vehicle "-DARGS=${SY}\;check\;${VEHICLE}" -DCODE=0
+  "-DSTDOUT=assumption 1: fwd: proven-on-part for r in [0] .. [4.49")
+cli_test(graph_assumption1_vehicle "-DARGS=${SY}\;graph\;${VEHICLE}\;--json\;${OUT}/vehicle.json" -DCODE=0
+  -DJSON=${OUT}/vehicle.json
+  "-DJSON_CHECKS=modes.1.name=fwd\;modes.1.assumption1.verdict=proven-on-part\;modes.0.assumption1.verdict=proven\;modes.1.assumption1.references.lower.0=0.0")
+cli_test(plan_assumption1_vehicle "-DARGS=${SY}\;plan\;${VEHICLE}\;--from\;stop\;--to\;fwd\;--to-ref=6" -DCODE=5
+  "-DSTDOUT=where Assumption 1 is proven for mode fwd")
+cli_test(plan_assumption1_vehicle_inside "-DARGS=${SY}\;plan\;${VEHICLE}\;--from\;fwd\;--to\;fwd\;--from-ref=4" -DCODE=0
+  "-DSTDOUT=r_fwd = [4]")
 cli_test(check_plant_example "-DARGS=${SY}\;check\;${PROJECT_SOURCE_DIR}/examples/three-modes-plant.toml" -DCODE=0
   "-DSTDOUT=error dynamics A = (A - BK)_TT = [[0, 1], [-1, -2]]")
 cli_test(graph_example "-DARGS=${SY}\;graph\;${EX}\;--json\;${OUT}/graph.json\;--dot\;${OUT}/graph.dot" -DCODE=0

@@ -74,6 +74,57 @@ TEST_CASE("invariance: the closed-form scalar mode, proven where it holds and on
   }
 }
 
+// A 4-D ball of radius rho around the setpoint r·(1,1,1,1)/2 under e' = -e (Φ(t) = e^{-t} I),
+// and X = {x : a·x < c} with the unit normal a = (1,1,1,1)/2. Closed form: a·x(t) = a·x* + e^{-t}
+// a·e(0), largest at t = 0 with the value r + rho, so Assumption 1 holds exactly for r < c - rho.
+// The box cover of the ball reaches r + 2 rho along a (√4 = 2): c between the two is what the
+// exact support of the ball decides.
+SetpointMode ball4(double rho, double c, double rl, double rh) {
+  const Eigen::Index n = 4;
+  SetpointMode m{.name = "ball4",
+                 .state_names = {"x1", "x2", "x3", "x4"},
+                 .references = Box(vec({rl}), vec({rh})),
+                 .equilibrium_offset = Eigen::VectorXd::Zero(n),
+                 .equilibrium_map = Eigen::MatrixXd::Constant(n, 1, 0.5),
+                 .tracked = {0, 1, 2, 3},
+                 .dynamics = {-Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Zero(n, 1), {}},
+                 .initial_base = ProductSet(n),
+                 .initial_shift = Eigen::MatrixXd::Constant(n, 1, 0.5),
+                 .constraints = ProductSet(n)};
+  m.initial_base.add({0, 1, 2, 3}, Ball(Eigen::VectorXd::Zero(n), rho, Boundary::Closed));
+  m.constraints.add({0, 1, 2, 3}, HPolytope(Eigen::MatrixXd::Constant(1, n, 0.5), vec({c}), Boundary::Open));
+  return m;
+}
+
+TEST_CASE("invariance: a 4-D ball against a diagonal face, exact where the box cover is not") {
+  TubeOptions o = tube_options();
+  // c = 1.5, rho = 1: true for r < 0.5; the box cover would need r < -0.5.
+  {
+    const SetpointMode m = ball4(1.0, 1.5, -1.0, 0.4);
+    const InvarianceResult r = prove_invariance(m, mode_tube(m, o));
+    CAPTURE(r.reason);
+    CHECK(r.verdict == InvarianceVerdict::Proven);
+  }
+  // R = [-1, 1] reaches past the truth: proven on a part inside r < 0.5, most of [-1, 0.5).
+  {
+    const SetpointMode m = ball4(1.0, 1.5, -1.0, 1.0);
+    const InvarianceResult r = prove_invariance(m, mode_tube(m, o));
+    CAPTURE(r.reason);
+    CHECK(r.verdict == InvarianceVerdict::ProvenOnPart);
+    REQUIRE(r.references);
+    CHECK(r.references->upper()(0) < 0.5);
+    CHECK(r.references->upper()(0) > 0.45);
+    CHECK(r.references->lower()(0) == -1.0);
+  }
+  // A face the ball itself crosses at t = 0 (c = 0.9 < rho): never proven.
+  {
+    const SetpointMode m = ball4(1.0, 0.9, 0.0, 0.0);
+    const InvarianceResult r = prove_invariance(m, mode_tube(m, o));
+    CHECK(r.verdict == InvarianceVerdict::Unknown);
+    CHECK(r.reason.find("X_i") != std::string::npos);
+  }
+}
+
 TEST_CASE("invariance: random scalar modes, never proven outside the closed-form truth") {
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> U(0.0, 1.0);
