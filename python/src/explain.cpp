@@ -1,14 +1,19 @@
 // explain for Python: one pair's verdict and the inequality that decided it, the dict of
 // `switchyard explain --json` (graph::explained_pair_json parsed by Python's json module, so
-// the fields are the command line's by construction), or its words.
+// the fields are the command line's by construction), or its words; and assumption1, each
+// mode's proof that its trajectories stay in X_i (graph::mode_assumption1, as check and graph).
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <cmath>
+#include <vector>
 #include <optional>
 #include <string>
 
+#include <switchyard/graph/assumption1.hpp>
 #include <switchyard/graph/explain_pair.hpp>
+#include <switchyard/reach/cancelled.hpp>
 #include <switchyard/reach/tube_limits.hpp>
 
 #include "bindings.hpp"
@@ -41,9 +46,62 @@ py::object explain(const graph::ModeLibrary& lib, const std::string& from_mode, 
   return py::module_::import("json").attr("loads")(graph::explained_pair_json(lib, e));
 }
 
+py::object bound(double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none()); }
+
+/// The "assumption1" object of the graph JSON's modes entries, as a dict.
+py::dict assumption1_dict(const reach::InvarianceResult& a) {
+  py::dict d;
+  d["verdict"] = reach::to_string(a.verdict);
+  if (a.references) {
+    py::list lo, hi;
+    for (Eigen::Index l = 0; l < a.references->dim(); ++l) {
+      lo.append(bound(a.references->lower()(l)));
+      hi.append(bound(a.references->upper()(l)));
+    }
+    py::dict r;
+    r["lower"] = lo;
+    r["upper"] = hi;
+    r["boundary"] = a.references->boundary() == Boundary::Open ? "open" : "closed";
+    d["references"] = r;
+  } else {
+    d["references"] = py::none();
+  }
+  d["reason"] = a.reason;
+  return d;
+}
+
+py::dict assumption1(const graph::ModeLibrary& lib, const std::optional<std::string>& mode, std::optional<double> step,
+                     std::optional<double> horizon, std::optional<int> max_order) {
+  reach::TubeOptions o = lib.analysis.tube;
+  if (step) o.step = *step;
+  if (horizon) o.horizon = *horizon;
+  if (max_order) o.max_order = *max_order;
+  std::vector<std::size_t> which;
+  if (mode) which.push_back(lib.index_of(*mode));
+  else for (std::size_t i = 0; i < lib.modes.size(); ++i) which.push_back(i);
+  for (std::size_t i : which) reach::check_tube_limits(lib.modes[i], o);
+  const auto results = run_interruptible<std::vector<reach::InvarianceResult>>([&](const std::atomic<bool>* cancel) {
+    std::vector<reach::InvarianceResult> out;
+    for (std::size_t i : which) {
+      if (reach::cancel_requested(cancel)) throw reach::Cancelled("assumption1: cancelled");
+      out.push_back(graph::mode_assumption1(lib.modes[i], o, nullptr));
+    }
+    return out;
+  });
+  py::dict d;
+  for (std::size_t k = 0; k < which.size(); ++k) d[py::str(lib.modes[which[k]].name)] = assumption1_dict(results[k]);
+  return d;
+}
+
 }  // namespace
 
 void bind_explain(py::module_& m) {
+  m.def("assumption1", &assumption1, py::arg("lib"), py::arg("mode") = py::none(), py::kw_only(), py::arg("step") = py::none(),
+        py::arg("horizon") = py::none(), py::arg("max_order") = py::none(),
+        "Assumption 1 per mode, as `switchyard check` prints it and the graph JSON's modes entries carry it: for which\n"
+        "references every trajectory from S_i(r) stays in X_i for all t >= 0. Returns {mode name: {\"verdict\" (\"proven\",\n"
+        "\"proven-on-part\", \"unknown\"), \"references\" ({lower, upper, boundary}, None where proven nowhere), \"reason\"}},\n"
+        "for every mode or the one named. build_graph uses only the proven part. Ctrl-C stops it between modes.");
   m.def("explain", &explain, py::arg("lib"), py::arg("from_mode"), py::arg("to_mode"), py::arg("from_ref") = py::none(),
         py::arg("to_ref") = py::none(), py::kw_only(), py::arg("text") = false, py::arg("step") = py::none(), py::arg("horizon") = py::none(),
         py::arg("pair_horizon") = py::none(), py::arg("max_order") = py::none(),

@@ -44,6 +44,7 @@ from ._switchyard import (  # noqa: F401
     Verdict,
     Zonotope,
     affine_map,
+    assumption1,
     build_graph,
     contains,
     explain,

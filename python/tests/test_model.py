@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import switchyard as sy
-from conftest import THREE_MODES
+from conftest import SOURCE_DIR, THREE_MODES
 
 DOUBLE_INTEGRATOR_A = np.array([[0.0, 1.0], [0.0, 0.0]])
 DOUBLE_INTEGRATOR_B = np.array([[0.0], [1.0]])
@@ -95,3 +95,17 @@ def test_place_poles_against_numpy_eigenvalues():
     np.testing.assert_allclose(sorted(eig, key=lambda z: (z.real, z.imag)), sorted(poles, key=lambda z: (z.real, z.imag)), atol=1e-9)
     with pytest.raises(ValueError, match="conjugate"):
         sy.place_poles(A, B, [-1.0 + 1.0j, -1.0 + 1.0j, -3.0])
+
+
+def test_the_python_block_of_docs_modelling_runs():
+    # docs/modelling.md, "From Python": the block as written, run here.
+    text = (SOURCE_DIR / "docs" / "modelling.md").read_text()
+    start = text.index("**From Python**")
+    block = text[text.index("```python\n", start) + len("```python\n"):text.index("```\n", text.index("```python\n", start) + 10)]
+    scope = {}
+    exec(compile(block, "docs/modelling.md", "exec"), scope)
+    hold = scope["hold"]
+    assert isinstance(hold, sy.SetpointMode) and hold.name == "hold"
+    # A - BK with the LQR gain [1, sqrt(3)]: the closed form's poles, both with negative real part.
+    assert np.all(np.linalg.eigvals(hold.A).real < 0)
+    np.testing.assert_allclose(hold.A, [[0.0, 1.0], [-1.0, -math.sqrt(3.0)]], atol=1e-12)
