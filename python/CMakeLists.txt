@@ -4,10 +4,20 @@
 set(SWITCHYARD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 
 pybind11_add_module(switchyard_python MODULE src/module.cpp src/errors.cpp src/sets.cpp src/library.cpp src/tube.cpp src/analyses.cpp
-  src/model.cpp src/explain.cpp src/store.cpp)
+  src/model.cpp src/explain.cpp src/store.cpp src/paper.cpp)
 set_target_properties(switchyard_python PROPERTIES OUTPUT_NAME _switchyard
   LIBRARY_OUTPUT_DIRECTORY ${SWITCHYARD_PYTHON_DIR}/switchyard)
 target_link_libraries(switchyard_python PRIVATE switchyard::graph fmt::fmt switchyard_flags)
+# paper(): the helicopter and figure application libraries, when they are built (static,
+# compiled position-independent for this module).
+if(TARGET switchyard_helicopter)
+  target_link_libraries(switchyard_python PRIVATE switchyard_helicopter)
+  target_compile_definitions(switchyard_python PRIVATE SWITCHYARD_HAVE_HELICOPTER=1)
+endif()
+if(TARGET switchyard_figures)
+  target_link_libraries(switchyard_python PRIVATE switchyard_figures)
+  target_compile_definitions(switchyard_python PRIVATE SWITCHYARD_HAVE_FIGURES=1)
+endif()
 
 # The pure-Python files, copied by the build (target switchyard_python_files, part of `all`).
 file(GLOB SWITCHYARD_PY_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/switchyard

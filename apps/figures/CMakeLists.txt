@@ -9,6 +9,8 @@ endif()
 file(GLOB FIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(switchyard_figures STATIC ${FIG_SOURCES})
 add_library(switchyard::figures ALIAS switchyard_figures)
+# Position-independent: the Python module (python/) links it for switchyard.paper().
+set_target_properties(switchyard_figures PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(switchyard_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(switchyard_figures PUBLIC cxx_std_20)
 target_link_libraries(switchyard_figures PUBLIC switchyard_helicopter switchyard::render

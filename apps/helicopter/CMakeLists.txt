@@ -4,6 +4,8 @@
 file(GLOB HELI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(switchyard_helicopter STATIC ${HELI_SOURCES})
 add_library(switchyard::helicopter ALIAS switchyard_helicopter)
+# Position-independent: the Python module (python/) links it for switchyard.paper().
+set_target_properties(switchyard_helicopter PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(switchyard_helicopter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(switchyard_helicopter PUBLIC cxx_std_20)
 target_link_libraries(switchyard_helicopter PUBLIC switchyard::sets Boost::headers

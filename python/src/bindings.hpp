@@ -13,5 +13,6 @@ void bind_analyses(pybind11::module_& m);  // build_graph, Graph, plan, sweep, s
 void bind_model(pybind11::module_& m);     // lqr, place_poles, regulator_mode
 void bind_explain(pybind11::module_& m);   // explain: one pair's verdict and what decided it
 void bind_store(pybind11::module_& m);     // store_info, store_gc, StoreError
+void bind_paper(pybind11::module_& m);     // paper: the helicopter example of Section 5
 
 }  // namespace switchyard::python

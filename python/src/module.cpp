@@ -12,4 +12,5 @@ PYBIND11_MODULE(_switchyard, m) {
   switchyard::python::bind_model(m);
   switchyard::python::bind_explain(m);
   switchyard::python::bind_store(m);
+  switchyard::python::bind_paper(m);
 }

@@ -11,7 +11,8 @@ The names follow the C++ API (docs/python.md):
 - analyses: build_graph(lib) -> Graph (.transitions, .rejected, .submodes, .links, .to_json);
   plan(graph, start, target, ...) -> dict; sweep(lib, from_mode, to_mode, grid=N) -> SweepResult;
   simulate(graph, plan) -> Run (unpacks as times, states); explain(lib, from_mode, to_mode, ...) -> dict;
-  build_graph(lib, store=FILE) with store_info(FILE) / store_gc(FILE).
+  build_graph(lib, store=FILE) with store_info(FILE) / store_gc(FILE); assumption1(lib) -> {mode: dict};
+  paper(out_dir) -> the helicopter example of Section 5 (results and figures).
 - from plants: regulator_mode(A, B, K, ...) -> LinearRegulator (.mode); lqr(A, B, Q, R); place_poles(A, B, poles).
 - switchyard.plot: matplotlib drawings of sets, tubes, sweeps and plans.
 
@@ -57,6 +58,7 @@ from ._switchyard import (  # noqa: F401
     minkowski_sum,
     mode_tube,
     ModeTube,
+    paper,
     place_poles,
     plan,
     project,

@@ -328,11 +328,7 @@ std::string paper_json(const PaperResults& r) {
 
 int run_paper(const std::filesystem::path& out_dir) { return run_paper(out_dir, PaperOptions{}); }
 
-int run_paper(const std::filesystem::path& out_dir, const PaperOptions& options) {
-  const PaperResults r = compute_paper_results(options);
-  std::cout << paper_report(r) << std::flush;
-  std::filesystem::create_directories(out_dir);
-  graph::write_file_atomically(out_dir / "paper-results.json", paper_json(r));
+bool matches_paper(const PaperResults& r) {
   bool ok = !r.library.modes.empty() && r.paper_references_accepted && r.plan.plan.has_value();
   if (ok) {
     for (const auto& row : pair_rows(r)) ok = ok && row.paper == row.computed;
@@ -340,7 +336,15 @@ int run_paper(const std::filesystem::path& out_dir, const PaperOptions& options)
     ok = ok && r.run_first_entry.reached_last;
     if (r.monte_carlo) ok = ok && r.monte_carlo->reached == r.monte_carlo->runs;
   }
-  return ok ? 0 : 1;
+  return ok;
+}
+
+int run_paper(const std::filesystem::path& out_dir, const PaperOptions& options) {
+  const PaperResults r = compute_paper_results(options);
+  std::cout << paper_report(r) << std::flush;
+  std::filesystem::create_directories(out_dir);
+  graph::write_file_atomically(out_dir / "paper-results.json", paper_json(r));
+  return matches_paper(r) ? 0 : 1;
 }
 
 }  // namespace switchyard::helicopter

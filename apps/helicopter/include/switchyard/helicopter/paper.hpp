@@ -57,6 +57,10 @@ std::string paper_report(const PaperResults& results);
 /// The same as JSON text (nlohmann_json).
 std::string paper_json(const PaperResults& results);
 
+/// Whether the paper's references were accepted, every pair's verdict is the paper's, the plan is
+/// q1 -> q2 -> q3, the simulation reached the last mode and every Monte Carlo run did.
+bool matches_paper(const PaperResults& results);
+
 /// Prints paper_report to stdout and writes paper_json to out_dir/paper-results.json
 /// (temporary file + rename). Returns 0 when every row matches the paper or differs only where
 /// docs/helicopter.md explains it and the validation had no failure, 1 otherwise.
