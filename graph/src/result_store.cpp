@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstring>
 #include <ctime>
+#include <thread>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -74,6 +75,22 @@ struct ResultStore::Impl {
     if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) fail(rc, doing);
   }
   void exec(const char* sql) { check(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), sql); }
+
+  // Switches to WAL. Changing the journal mode takes an exclusive lock and, unlike other
+  // statements, may fail with SQLITE_BUSY without waiting in the busy handler (two processes
+  // opening a new store at once): retried for as long as busy_timeout would wait.
+  void use_wal() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    for (;;) {
+      const int rc = sqlite3_exec(db, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+      const int primary = rc & 0xff;
+      if ((primary != SQLITE_BUSY && primary != SQLITE_LOCKED) || std::chrono::steady_clock::now() >= until) {
+        check(rc, "PRAGMA journal_mode = WAL");
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
 
   std::uint64_t index_hash(std::string_view bytes) const {
     const std::uint64_t h = store_hash(bytes);
@@ -219,7 +236,7 @@ struct ResultStore::Impl {
       // 64 KB pages (set before the first table and before WAL, which fix it): a tube is ~0.2 MB
       // and SQLite reads a blob's overflow pages one by one, so 4 KB pages cost ~50 reads per tube.
       exec("PRAGMA page_size = 65536");
-      exec("PRAGMA journal_mode = WAL");
+      use_wal();
       write([&] {
         // Another process may have created it since the check above.
         if (scalar("SELECT count(*) FROM sqlite_master") != 0) return;
@@ -240,7 +257,7 @@ struct ResultStore::Impl {
       throw StoreError(fmt::format("store {}: schema version {}, this switchyard reads version {} (--rebuild-store replaces it)",
                                    path.string(), version, kStoreSchemaVersion));
     if (!ro) {
-      exec("PRAGMA journal_mode = WAL");
+      use_wal();
       exec("PRAGMA synchronous = NORMAL");
     }
   }

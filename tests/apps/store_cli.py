@@ -154,7 +154,21 @@ for k, p in enumerate(procs):
     _, err = p.communicate(timeout=600)
     if p.returncode != 0:
         failures.append(f"concurrent build {k}: exit {p.returncode}: {err[-2000:]}")
-    same(ref, path(f"c{k}.json"), f"concurrent build {k}")
+    else:
+        same(ref, path(f"c{k}.json"), f"concurrent build {k}")
+
+# --- two processes creating one new store at once (the switch to WAL races) -------------------
+tiny = path("tiny.toml")
+run(["synth", "--modes", "3", "--seed", "1", "--no-density", "-o", tiny])
+for rnd in range(12):
+    fresh = path("fresh.sqlite")
+    clear(fresh)
+    procs = [subprocess.Popen([SY, "graph", tiny, "--store", fresh], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]
+    for k, p in enumerate(procs):
+        _, err = p.communicate(timeout=600)
+        if p.returncode != 0:
+            failures.append(f"new store, round {rnd}, build {k}: exit {p.returncode}: {err[-2000:]}")
 
 # --- gc: a library that lost a mode ---------------------------------------------------------------
 text = open(lib).read()
