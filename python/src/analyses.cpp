@@ -27,10 +27,10 @@
 #include <switchyard/supervisor/supervisor.hpp>
 #include <switchyard/reach/cancelled.hpp>
 #include <switchyard/reach/sweep.hpp>
-#include <switchyard/reach/tube_limits.hpp>
 
 #include "bindings.hpp"
 #include "interruptible.hpp"
+#include "settings_overrides.hpp"
 
 namespace py = pybind11;
 
@@ -39,25 +39,6 @@ namespace switchyard::python {
 namespace {
 
 py::object parse_json(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
-
-/// The analysis settings: the library's [analysis] with the given overrides, checked as the
-/// loader checks a file's (the command line's --step, --horizon, ... do the same).
-struct Overrides {
-  std::optional<double> step, horizon, pair_horizon;
-  std::optional<int> max_order;
-  std::optional<bool> product_cover;
-  graph::AnalysisSettings apply(const graph::ModeLibrary& lib) const {
-    graph::AnalysisSettings s = lib.analysis;
-    if (step) s.tube.step = *step;
-    if (horizon) s.tube.horizon = *horizon;
-    if (pair_horizon) s.pair_horizon = *pair_horizon;
-    if (max_order) s.tube.max_order = *max_order;
-    if (product_cover) s.product_cover = *product_cover;
-    graph::validate_analysis(s);
-    for (const auto& m : lib.modes) reach::check_tube_limits(m, s.tube);
-    return s;
-  }
-};
 
 /// A built graph with the library it was built from (plans need the modes' reference sets,
 /// runs need the modes). Held by shared_ptr: the planner points into `built`.

@@ -18,6 +18,7 @@
 
 #include "bindings.hpp"
 #include "interruptible.hpp"
+#include "settings_overrides.hpp"
 
 namespace py = pybind11;
 
@@ -28,12 +29,7 @@ namespace {
 py::object explain(const graph::ModeLibrary& lib, const std::string& from_mode, const std::string& to_mode,
                    std::optional<Eigen::VectorXd> from_ref, std::optional<Eigen::VectorXd> to_ref, bool text, std::optional<double> step,
                    std::optional<double> horizon, std::optional<double> pair_horizon, std::optional<int> max_order) {
-  graph::AnalysisSettings s = lib.analysis;
-  if (step) s.tube.step = *step;
-  if (horizon) s.tube.horizon = *horizon;
-  if (pair_horizon) s.pair_horizon = *pair_horizon;
-  if (max_order) s.tube.max_order = *max_order;
-  graph::validate_analysis(s);
+  const graph::AnalysisSettings s = Overrides{step, horizon, pair_horizon, max_order, std::nullopt}.settings(lib);
   const auto i = static_cast<std::uint32_t>(lib.index_of(from_mode));
   const auto j = static_cast<std::uint32_t>(lib.index_of(to_mode));
   reach::check_tube_limits(lib.modes[i], s.tube);
@@ -72,10 +68,7 @@ py::dict assumption1_dict(const reach::InvarianceResult& a) {
 
 py::dict assumption1(const graph::ModeLibrary& lib, const std::optional<std::string>& mode, std::optional<double> step,
                      std::optional<double> horizon, std::optional<int> max_order) {
-  reach::TubeOptions o = lib.analysis.tube;
-  if (step) o.step = *step;
-  if (horizon) o.horizon = *horizon;
-  if (max_order) o.max_order = *max_order;
+  const reach::TubeOptions o = Overrides{step, horizon, std::nullopt, max_order, std::nullopt}.settings(lib).tube;
   std::vector<std::size_t> which;
   if (mode) which.push_back(lib.index_of(*mode));
   else for (std::size_t i = 0; i < lib.modes.size(); ++i) which.push_back(i);

@@ -51,3 +51,8 @@ def test_assumption1_errors():
         sy.assumption1(lib, "nope")
     with pytest.raises(ValueError):
         sy.assumption1(lib, step=1e-300)
+    # the overrides are validated as build_graph's and explain's are (one implementation)
+    with pytest.raises(ValueError, match="step"):
+        sy.assumption1(lib, step=-1.0)
+    with pytest.raises(ValueError, match="horizon"):
+        sy.assumption1(lib, horizon=float("nan"))
