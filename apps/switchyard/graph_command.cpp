@@ -110,17 +110,20 @@ int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
 #endif
 
 // A graph build at N = 500 touches about 0.8 GB of fresh memory (the pair results, the graph, the
-// JSON text): with 4 KB pages that is ~220 000 page faults, which on this VM cost more CPU than
-// the stored results' reading. mimalloc's large OS pages (2 MB, transparent huge pages through
-// madvise) cut them to ~28 000 (docs/graph.md, "The incremental store").
-void use_large_pages() {
+// JSON text), and each pair's table is allocated and freed again. With 4 KB pages, and with
+// mimalloc handing freed segments back to the OS (decommit) only to fault them in again for
+// the next pair, the page faults cost more CPU on this VM than the stored results' reading.
+// A batch run keeps what it has committed (its peak is the same either way) and takes 2 MB
+// pages (transparent huge pages through madvise): docs/graph.md, "The incremental store".
+void tune_allocator_for_batch() {
 #ifdef SWITCHYARD_HAVE_MIMALLOC
   mi_option_enable(mi_option_large_os_pages);
+  mi_option_disable(mi_option_allow_decommit);
 #endif
 }
 
 int run_graph(const GraphArgs& a) {
-  use_large_pages();
+  tune_allocator_for_batch();
 #ifdef SWITCHYARD_HAVE_MPI
   const MpiSession mpi;
   if (mpi.active()) return run_graph_mpi(a, mpi);

@@ -13,6 +13,7 @@
 
 #include "explain_detail.hpp"
 #include "internal.hpp"
+#include "point_scan.hpp"
 
 namespace switchyard::reach {
 
@@ -141,18 +142,18 @@ std::string inequality(const SetpointMode& from, const Eigen::VectorXd& a, const
 }
 
 // Value and margin of entry row q at sample s over the range (max over the box).
-double in_margin(const PairTable& t, std::size_t s, Eigen::Index q, const RefRange& r) {
+double in_margin(const PairTable& t, std::size_t s, Eigen::Index q, const RefRange& r, double scale) {
   const double* c = t.in.tube(s, q);
   const double* g = t.in.target_row(q);
   const Eigen::Index mi = t.mi, mj = t.mj;
   double v = c[2 * mi];
   for (Eigen::Index l = 0; l < mi; ++l) v += term_over(c[l], c[mi + l], r.ri_lo(l), r.ri_hi(l), t.in.ri_origin(l));
   for (Eigen::Index l = 0; l < mj; ++l) v += term_over(g[l], g[mj + l], r.rj_lo(l), r.rj_hi(l), 0.0);
-  return (t.in.b(q) - v) / norm_or_one(t.in_a[static_cast<std::size_t>(q)]);
+  return (t.in.b(q) - v) / scale;
 }
 
 // The same for X_i row q on segment seg.
-double x_margin(const PairTable& t, std::size_t seg, Eigen::Index q, const RefRange& r) {
+double x_margin(const PairTable& t, std::size_t seg, Eigen::Index q, const RefRange& r, double scale) {
   const LinearRows& L = t.x->rows;
   const Eigen::Index row = static_cast<Eigen::Index>(seg) * t.n_x + q;
   const double* c = L.coef.data() + row * L.coef.cols();
@@ -160,7 +161,7 @@ double x_margin(const PairTable& t, std::size_t seg, Eigen::Index q, const RefRa
   double v = 0.0;
   for (Eigen::Index l = 0; l < mi; ++l)
     v += term_over(c[l], c[mi + l], r.ri_lo(l), r.ri_hi(l), L.ri_origin.size() ? L.ri_origin(l) : 0.0);
-  return (L.rhs(row) - v) / norm_or_one(t.x_a[static_cast<std::size_t>(q)]);
+  return (L.rhs(row) - v) / scale;
 }
 
 struct Tightest {
@@ -168,19 +169,26 @@ struct Tightest {
   double margin = kInf;
 };
 
-Tightest tightest_in(const PairTable& t, std::size_t s, const RefRange& r) {
+// norm_or_one of each row's normal, computed once per explanation rather than per sample.
+std::vector<double> row_scales(const std::vector<Eigen::VectorXd>& normals) {
+  std::vector<double> scale(normals.size());
+  for (std::size_t q = 0; q < normals.size(); ++q) scale[q] = norm_or_one(normals[q]);
+  return scale;
+}
+
+Tightest tightest_in(const PairTable& t, std::size_t s, const RefRange& r, const std::vector<double>& scale) {
   Tightest b;
   for (Eigen::Index q = 0; q < t.n_in; ++q) {
-    const double m = in_margin(t, s, q, r);
+    const double m = in_margin(t, s, q, r, scale[static_cast<std::size_t>(q)]);
     if (b.row < 0 || m < b.margin) b = {q, m};
   }
   return b;
 }
 
-Tightest tightest_x(const PairTable& t, std::size_t seg, const RefRange& r) {
+Tightest tightest_x(const PairTable& t, std::size_t seg, const RefRange& r, const std::vector<double>& scale) {
   Tightest b;
   for (Eigen::Index q = 0; q < t.n_x; ++q) {
-    const double m = x_margin(t, seg, q, r);
+    const double m = x_margin(t, seg, q, r, scale[static_cast<std::size_t>(q)]);
     if (b.row < 0 || m < b.margin) b = {q, m};
   }
   return b;
@@ -245,6 +253,16 @@ double cover_loss(const SetpointMode& from, const ModeTube& tube, const Eigen::V
   return std::isfinite(loss) ? std::max(loss, 0.0) : kNaN;
 }
 
+// Segments [0, F) on which the scan's upward sums show X_i at the point r (0 for a range):
+// there every row's margin is >= 0, so the search for a failing one can start at F. The
+// margins sum the same products in the same order in round-to-nearest, and each rounded
+// step is monotone, so a nearest sum is at most the upward one, which is at most the rhs.
+std::size_t x_shown_before(const PairTable& t, const RefRange& r) {
+  if (r.ri_lo != r.ri_hi || t.samples < 2) return 0;
+  RoundUpward up;
+  return first_x_failure(t, r.ri_lo.data(), 0);
+}
+
 // The margin of X_i row q at the point set of sample s (no segment enclosure), at the centre of
 // the range's r_i.
 double x_point_margin(const PairTable& t, const ModeTube& tube, Eigen::Index q, std::size_t s, const RefRange& r) {
@@ -263,11 +281,12 @@ double x_point_margin(const PairTable& t, const ModeTube& tube, Eigen::Index q, 
 
 Explanation explain_entered(const SetpointMode& from, const SetpointMode& to, const PairTable& t, const RefRange& r,
                             std::size_t entry) {
-  Explanation e = in_explanation(from, to, t, r, entry, tightest_in(t, entry, r));
+  Explanation e = in_explanation(from, to, t, r, entry, tightest_in(t, entry, r, row_scales(t.in_a)));
   Tightest xb;
   std::size_t xseg = 0;
+  const std::vector<double> x_scale = row_scales(t.x_a);
   for (std::size_t seg = 0; seg < entry && t.x; ++seg) {
-    const Tightest b = tightest_x(t, seg, r);
+    const Tightest b = tightest_x(t, seg, r, x_scale);
     if (b.row >= 0 && (xb.row < 0 || b.margin < xb.margin)) {
       xb = b;
       xseg = seg;
@@ -286,14 +305,15 @@ Explanation explain_undecided(const SetpointMode& from, const SetpointMode& to, 
   while (last + 1 < K && t.times[last + 1] <= horizon) ++last;
   // X_i: the first segment with a failing row (the upward scan's, when given).
   std::optional<std::size_t> xf = x_fail_segment;
+  const std::vector<double> x_scale = row_scales(t.x_a);
   if (!xf && t.x)
-    for (std::size_t seg = 0; seg + 1 < K && seg < std::max<std::size_t>(last, 1); ++seg)
-      if (tightest_x(t, seg, r).margin < 0) {
+    for (std::size_t seg = x_shown_before(t, r); seg + 1 < K && seg < std::max<std::size_t>(last, 1); ++seg)
+      if (tightest_x(t, seg, r, x_scale).margin < 0) {
         xf = seg;
         break;
       }
   if (xf && *xf + 1 < K && t.n_x > 0) {
-    const Tightest b = tightest_x(t, *xf, r);
+    const Tightest b = tightest_x(t, *xf, r, x_scale);
     Explanation e = x_explanation(from, t, r, *xf, b);
     const Eigen::VectorXd& a = t.x_a[static_cast<std::size_t>(b.row)];
     e.cover_loss = cover_loss(from, tube, a / norm_or_one(a), *xf);
@@ -312,8 +332,9 @@ Explanation explain_undecided(const SetpointMode& from, const SetpointMode& to, 
   // No entry: the closest approach of the entry rows up to the last sample.
   std::size_t best_s = 0;
   Tightest best;
+  const std::vector<double> in_scale = row_scales(t.in_a);
   for (std::size_t s = 0; s <= last; ++s) {
-    const Tightest b = tightest_in(t, s, r);
+    const Tightest b = tightest_in(t, s, r, in_scale);
     if (b.row >= 0 && (best.row < 0 || b.margin > best.margin)) {
       best = b;
       best_s = s;
