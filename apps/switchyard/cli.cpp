@@ -109,6 +109,7 @@ sg::ModeLibrary load(const std::string& path) {
 
 sg::BuiltGraph build(const sg::ModeLibrary& lib, const sg::BuildOptions& options) {
   sg::BuildOptions o = options;
+  o.keep_pairs = false;  // the commands read the graph only
   Progress progress(fmt::format("analysing {} pairs", lib.modes.size() * lib.modes.size()));
   o.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
   sg::BuiltGraph g = sg::build_graph(lib, o);
@@ -136,6 +137,7 @@ sg::ResultStore open_store(const std::string& path, const std::vector<std::strin
 sg::StoredBuild build_with_store(const sg::ModeLibrary& lib, const sg::BuildOptions& options, sg::ResultStore& store,
                                  const std::string& library_path) {
   sg::BuildOptions o = options;
+  o.keep_pairs = false;
   Progress progress("analysing the pairs the store lacks");
   o.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
   std::error_code ec;

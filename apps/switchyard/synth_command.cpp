@@ -13,13 +13,17 @@ struct SynthArgs {
   std::uint64_t seed = 1;
   std::optional<std::string> out = "-";
   bool no_density = false;
+  sg::SynthOptions family;
+  std::string hold_set = "disc";
 };
 
 int run_synth(const SynthArgs& a) {
   Outputs outputs({});
   sg::OutputFile* file = outputs.add("-o", a.out);
   const Out out{outputs.any_stdout()};
-  const sg::ModeLibrary lib = sg::synthetic_library(a.modes, a.seed);
+  sg::SynthOptions family = a.family;
+  family.hold_ball = a.hold_set == "disc";
+  const sg::ModeLibrary lib = sg::synthetic_library(a.modes, a.seed, family);
   const std::string text = sg::library_to_toml(lib);
   if (!a.no_density) {
     const sg::BuiltGraph b = build(lib, sg::BuildOptions::from(lib.analysis));
@@ -43,6 +47,15 @@ Command add_synth_command(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "random seed");
   cmd->add_option("-o,--out", a->out, "library file to write ('-': stdout)");
   cmd->add_flag("--no-density", a->no_density, "do not build the graph to print the edge density");
+  cmd->add_option("--channels", a->family.channels, "guidance channels besides speed: 2 is lateral + vertical (state dimension 2 C + 1)")
+      ->check(CLI::Range(1, 4))
+      ->capture_default_str();
+  cmd->add_option("--hold-set", a->hold_set, "initial set of a hold: disc (radius 1) or square (half-width 0.85)")
+      ->check(CLI::IsMember({"disc", "square"}))
+      ->capture_default_str();
+  cmd->add_option("--disturbance", a->family.disturbance, "half-width of the disturbance box on each tracked coordinate")
+      ->check(CLI::Range(0.0, 1.0e6))
+      ->capture_default_str();
   return {cmd, [a] { return run_synth(*a); }};
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -61,7 +62,8 @@ BuiltGraph build_graph(const ModeLibrary& library, const BuildOptions& options) 
   auto t2 = clock::now();
 
   restrict_to_assumption1(out.pairs, assumption1, library.mode_names());
-  out.graph = consistent_graph(library.mode_names(), out.pairs, options.graph);
+  out.graph = options.keep_pairs ? consistent_graph(library.mode_names(), out.pairs, options.graph)
+                                 : consistent_graph(library.mode_names(), std::move(out.pairs), options.graph);
   out.graph.assumption1 = std::move(assumption1);
   auto t3 = clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };

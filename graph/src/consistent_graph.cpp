@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -93,17 +95,25 @@ const Rejection* ConsistentGraph::rejection(std::uint32_t from, std::uint32_t to
   return it != rejected.end() && it->from == from && it->to == to ? &*it : nullptr;
 }
 
-ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, const std::vector<reach::PairAnalysis>& pairs,
-                                 const GraphOptions& options) {
+namespace {
+
+// A field of a pair result for the graph: copied from a const pair, moved from one the caller
+// gave up (consistent_graph's rvalue overload).
+template <class T>
+std::remove_const_t<T> take(T& field) {
+  return std::move(field);
+}
+
+// The mode interconnections: a transition when R^ij = R_i^ij x R_j^ij is non-empty, else a
+// rejection with its reason. Pairs is `const std::vector<PairAnalysis>` or the vector itself.
+template <class Pairs>
+void mode_interconnections(ConsistentGraph& g, const std::vector<std::string>& mode_names, Pairs& pairs,
+                           const GraphOptions& options) {
   const std::size_t n = mode_names.size();
   if (pairs.size() != n * n) {
     throw std::invalid_argument(fmt::format("consistent_graph: expected {} x {} = {} pair results, found {}", n, n, n * n, pairs.size()));
   }
   if (n > std::numeric_limits<std::uint32_t>::max() / 2) throw std::invalid_argument("consistent_graph: too many modes");
-  ConsistentGraph g;
-  g.modes = mode_names;
-
-  // --- Determine mode interconnections: a transition when R^ij = R_i^ij x R_j^ij ≠ ∅ ----------
   std::size_t products = 0;
   for (const reach::PairAnalysis& p : pairs)
     if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::Product) ++products;
@@ -111,7 +121,7 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
   g.rejected.reserve(pairs.size() - products);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
-      const reach::PairAnalysis& p = pairs[i * n + j];
+      auto& p = pairs[i * n + j];
       const auto fi = static_cast<std::uint32_t>(i);
       const auto tj = static_cast<std::uint32_t>(j);
       if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::Product) {
@@ -119,19 +129,19 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
           throw std::invalid_argument(fmt::format("consistent_graph: pair ({}, {}) is a Product without from_refs/to_refs",
                                                   mode_names[i], mode_names[j]));
         }
-        g.transitions.push_back({fi, tj, *p.from_refs, *p.to_refs, p.entry_lower, p.entry_upper, Origin::Paper, p.reason,
-                                 p.explanation});
+        g.transitions.push_back({fi, tj, take(*p.from_refs), take(*p.to_refs), p.entry_lower, p.entry_upper, Origin::Paper,
+                                 take(p.reason), take(p.explanation)});
         continue;
       }
       if (options.product_cover && p.verdict == reach::Consistency::Consistent && p.largest_product &&
           p.shape != reach::ProductShape::Product) {
-        g.transitions.push_back({fi, tj, p.largest_product->first, p.largest_product->second, p.entry_lower, p.entry_upper,
-                                 Origin::ProductCover,
+        g.transitions.push_back({fi, tj, take(p.largest_product->first), take(p.largest_product->second), p.entry_lower,
+                                 p.entry_upper, Origin::ProductCover,
                                  fmt::format("beyond the paper: product box inside a non-product R^ij ({})", p.reason),
-                                 p.explanation});
+                                 take(p.explanation)});
         continue;
       }
-      Rejection r{fi, tj, RejectionKind::Unknown, p.reason, p.witness, p.explanation};
+      Rejection r{fi, tj, RejectionKind::Unknown, take(p.reason), take(p.witness), take(p.explanation)};
       if (p.verdict == reach::Consistency::NotConsistent) {
         r.kind = RejectionKind::NotConsistent;
       } else if (p.verdict == reach::Consistency::Consistent && p.shape == reach::ProductShape::NotProduct) {
@@ -143,6 +153,12 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
       g.rejected.push_back(std::move(r));
     }
   }
+}
+
+// The submode interconnections (the N³ part) of a graph whose transitions are in place.
+void submode_interconnections(ConsistentGraph& g) {
+  const std::size_t n = g.modes.size();
+  const auto& mode_names = g.modes;
   const std::size_t T = g.transitions.size();
   if (T > std::numeric_limits<std::uint32_t>::max()) throw std::invalid_argument("consistent_graph: too many transitions");
 
@@ -245,6 +261,26 @@ ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, con
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t j) {
     for_links(j, [&](std::uint32_t a, std::uint32_t b) { g.link_targets[count[a]++] = b; });
   });
+}
+
+}  // namespace
+
+ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, const std::vector<reach::PairAnalysis>& pairs,
+                                 const GraphOptions& options) {
+  ConsistentGraph g;
+  g.modes = mode_names;
+  mode_interconnections(g, mode_names, pairs, options);
+  submode_interconnections(g);
+  return g;
+}
+
+ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, std::vector<reach::PairAnalysis>&& pairs,
+                                 const GraphOptions& options) {
+  ConsistentGraph g;
+  g.modes = mode_names;
+  mode_interconnections(g, mode_names, pairs, options);
+  std::vector<reach::PairAnalysis>().swap(pairs);  // freed before the N³ part's arrays are made
+  submode_interconnections(g);
   return g;
 }
 

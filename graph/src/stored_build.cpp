@@ -21,6 +21,7 @@
 #include <mutex>
 #include <thread>
 #include <unordered_map>
+#include <utility>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -287,7 +288,8 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
   const auto t2 = clock::now();
 
   restrict_to_assumption1(out.built.pairs, assumption1, library.mode_names());
-  out.built.graph = consistent_graph(library.mode_names(), out.built.pairs, options.graph);
+  out.built.graph = options.keep_pairs ? consistent_graph(library.mode_names(), out.built.pairs, options.graph)
+                                       : consistent_graph(library.mode_names(), std::move(out.built.pairs), options.graph);
   out.built.graph.assumption1 = std::move(assumption1);
   const auto t3 = clock::now();
   auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
-#include <tuple>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -58,14 +59,54 @@ Axis make_axis(SplitMix& rng, bool allow_hold, double hold_range, double rate_ra
 
 }  // namespace
 
-ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed) {
+namespace {
+
+// Names of channel c's position and rate, and its hold / rate tags.
+struct ChannelNames {
+  std::string position, rate, hold_tag, rate_tag;
+};
+ChannelNames channel_names(int c) {
+  if (c == 0) return {"y", "vy", "LOC", "TRK"};
+  if (c == 1) return {"h", "vh", "ALT", "VS"};
+  return {fmt::format("z{}", c), fmt::format("vz{}", c), fmt::format("CH{}_", c), fmt::format("CR{}_", c)};
+}
+
+// Distinct index tuples per mode need per_axis^(channels + 1) >= modes; the published family
+// (2 channels) takes the cube root.
+std::size_t axes_per_channel(std::size_t modes, int channels) {
+  const double n = static_cast<double>(modes);
+  const double root = channels == 2 ? std::cbrt(n) : std::pow(n, 1.0 / (channels + 1));
+  return static_cast<std::size_t>(std::ceil(root)) + 2;
+}
+
+std::string variant_words(const SynthOptions& o) {
+  std::string s;
+  if (o.channels != 2) s += fmt::format(", {} channels", o.channels);
+  if (!o.hold_ball) s += ", square holds";
+  if (o.disturbance != 0.01) s += fmt::format(", disturbance {}", o.disturbance);
+  return s;
+}
+
+}  // namespace
+
+ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed, const SynthOptions& options) {
   if (modes == 0) throw std::invalid_argument("synthetic_library: expected at least one mode");
+  if (options.channels < 1 || options.channels > 4)
+    throw std::invalid_argument(fmt::format("synthetic_library: channels must be 1 to 4, got {}", options.channels));
+  if (!(options.disturbance >= 0) || !std::isfinite(options.disturbance))
+    throw std::invalid_argument(fmt::format("synthetic_library: disturbance must be finite and >= 0, got {}", options.disturbance));
+  const int channels = options.channels;
+  const auto nc = static_cast<std::size_t>(channels);
   SplitMix rng{seed};
-  const auto per_axis = static_cast<std::size_t>(std::ceil(std::cbrt(static_cast<double>(modes)))) + 2;
-  std::vector<Axis> lat, ver, spd;
+  const std::size_t per_axis = axes_per_channel(modes, channels);
+  std::vector<std::vector<Axis>> chan(nc);
+  std::vector<Axis> spd;
   for (std::size_t k = 0; k < per_axis; ++k) {
-    lat.push_back(make_axis(rng, true, 6.0, 5.0, "LOC", "TRK", k));
-    ver.push_back(make_axis(rng, true, 6.0, 4.0, "ALT", "VS", k));
+    for (int c = 0; c < channels; ++c) {
+      const ChannelNames names = channel_names(c);
+      chan[static_cast<std::size_t>(c)].push_back(
+          make_axis(rng, true, 6.0, c == 0 ? 5.0 : 4.0, names.hold_tag.c_str(), names.rate_tag.c_str(), k));
+    }
     Axis s = make_axis(rng, false, 0, 0, "", "SPD", k);
     const double c = std::round(rng.uni(40.0, 70.0));  // airspeed band
     const double w = std::round(rng.uni(2.0, 8.0));
@@ -73,26 +114,36 @@ ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed) {
     s.hi = c + w / 2;
     spd.push_back(s);
   }
-  std::set<std::tuple<std::size_t, std::size_t, std::size_t>> used;
+  std::set<std::vector<std::size_t>> used;
   ModeLibrary lib;
-  lib.name = fmt::format("synthetic flight guidance, {} modes, seed {}", modes, seed);
+  lib.name = fmt::format("synthetic flight guidance, {} modes, seed {}{}", modes, seed, variant_words(options));
   lib.description = "switchyard synth: products of lateral (TRK rate / LOC hold), vertical (VS rate / ALT hold) and speed (SPD) regulators";
-  lib.states = {"y", "vy", "h", "vh", "V"};
-  const Index n = 5, m = 3;
+  for (int c = 0; c < channels; ++c) {
+    const ChannelNames names = channel_names(c);
+    lib.states.push_back(names.position);
+    lib.states.push_back(names.rate);
+  }
+  lib.states.push_back("V");
+  const auto n = static_cast<Index>(2 * channels + 1), m = static_cast<Index>(channels + 1);
+  const Index speed = n - 1;
   const double inf = std::numeric_limits<double>::infinity();
   while (lib.modes.size() < modes) {
-    const auto key = std::tuple{rng.below(per_axis), rng.below(per_axis), rng.below(per_axis)};
+    std::vector<std::size_t> key(nc + 1);
+    for (auto& v : key) v = rng.below(per_axis);
     if (!used.insert(key).second) continue;
-    const Axis& a = lat[std::get<0>(key)];
-    const Axis& b = ver[std::get<1>(key)];
-    const Axis& c = spd[std::get<2>(key)];
+    const Axis& sp = spd[key[nc]];
     std::vector<Index> tracked;
     Eigen::MatrixXd map = Eigen::MatrixXd::Zero(n, m), shift = Eigen::MatrixXd::Zero(n, m);
     ProductSet initial(n), constraints(n);
     std::vector<Eigen::MatrixXd> blocks;
-    // lateral (y=0, vy=1) and vertical (h=2, vh=3)
-    for (auto [axis, pos, col] : {std::tuple{&a, Index{0}, Index{0}}, std::tuple{&b, Index{2}, Index{1}}}) {
-      const Index vel = pos + 1;
+    Eigen::VectorXd ref_lo(m), ref_hi(m);
+    std::string name = fmt::format("m{:04}", lib.modes.size());
+    for (int c = 0; c < channels; ++c) {
+      const Axis* axis = &chan[static_cast<std::size_t>(c)][key[static_cast<std::size_t>(c)]];
+      const Index pos = 2 * c, vel = pos + 1, col = c;
+      ref_lo(col) = axis->lo;
+      ref_hi(col) = axis->hi;
+      name += "_" + axis->tag;
       if (axis->hold) {
         tracked.push_back(pos);
         tracked.push_back(vel);
@@ -102,7 +153,10 @@ ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed) {
         const double w = axis->gain;
         A << 0.0, 1.0, -w * w, -2.0 * w;
         blocks.push_back(A);
-        initial.add({pos, vel}, Ball(Eigen::Vector2d(0.0, 0.0), 1.0, Boundary::Open));
+        if (options.hold_ball)
+          initial.add({pos, vel}, Ball(Eigen::Vector2d(0.0, 0.0), 1.0, Boundary::Open));
+        else
+          initial.add({pos, vel}, Box(Eigen::Vector2d(-0.85, -0.85), Eigen::Vector2d(0.85, 0.85), Boundary::Open));
         constraints.add({vel}, Box(Eigen::VectorXd::Constant(1, -6.0), Eigen::VectorXd::Constant(1, 6.0), Boundary::Open));
       } else {
         tracked.push_back(vel);
@@ -112,11 +166,14 @@ ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed) {
         constraints.add({vel}, Box(Eigen::VectorXd::Constant(1, axis->lo - 1.5), Eigen::VectorXd::Constant(1, axis->hi + 1.5), Boundary::Open));
       }
     }
-    tracked.push_back(4);
-    map(4, 2) = 1.0;
-    blocks.push_back(Eigen::MatrixXd::Constant(1, 1, -c.gain));
-    initial.add({4}, Box(Eigen::VectorXd::Constant(1, c.lo - 1.0), Eigen::VectorXd::Constant(1, c.hi + 1.0), Boundary::Open));
-    constraints.add({4}, Box(Eigen::VectorXd::Constant(1, c.lo - 3.0), Eigen::VectorXd::Constant(1, c.hi + 3.0), Boundary::Open));
+    name += "_" + sp.tag;
+    ref_lo(m - 1) = sp.lo;
+    ref_hi(m - 1) = sp.hi;
+    tracked.push_back(speed);
+    map(speed, m - 1) = 1.0;
+    blocks.push_back(Eigen::MatrixXd::Constant(1, 1, -sp.gain));
+    initial.add({speed}, Box(Eigen::VectorXd::Constant(1, sp.lo - 1.0), Eigen::VectorXd::Constant(1, sp.hi + 1.0), Boundary::Open));
+    constraints.add({speed}, Box(Eigen::VectorXd::Constant(1, sp.lo - 3.0), Eigen::VectorXd::Constant(1, sp.hi + 3.0), Boundary::Open));
     const auto k = static_cast<Index>(tracked.size());
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(k, k);
     Index at = 0;
@@ -124,14 +181,12 @@ ModeLibrary synthetic_library(std::size_t modes, std::uint64_t seed) {
       A.block(at, at, blk.rows(), blk.cols()) = blk;
       at += blk.rows();
     }
-    // A small disturbance on every tracked rate (the last coordinate of each block).
+    // A small disturbance on every tracked coordinate.
     Eigen::MatrixXd B = Eigen::MatrixXd::Identity(k, k);
-    Eigen::MatrixXd G = Eigen::MatrixXd::Identity(k, k) * 0.01;
-    Box refs(Eigen::Vector3d(a.lo, b.lo, c.lo), Eigen::Vector3d(a.hi, b.hi, c.hi), Boundary::Closed);
-    (void)inf;
-    reach::SetpointMode mode{fmt::format("m{:04}_{}_{}_{}", lib.modes.size(), a.tag, b.tag, c.tag),
+    Eigen::MatrixXd G = Eigen::MatrixXd::Identity(k, k) * options.disturbance;
+    reach::SetpointMode mode{name,
                              lib.states,
-                             refs,
+                             Box(ref_lo, ref_hi, Boundary::Closed),
                              Eigen::VectorXd::Zero(n),
                              map,
                              tracked,

@@ -345,8 +345,17 @@ void bind_graph(py::module_& m) {
       "store: a result store file (SQLite, `switchyard graph --store`): only the tubes and pairs it lacks are computed,\n"
       "the graph is the same bit for bit; rebuild_store starts it afresh; store_root is the label recorded for\n"
       "store_gc (default \"python:\" + the library's name). StoreError for an unusable store.");
-  m.def("synthetic_library", &graph::synthetic_library, py::arg("modes"), py::arg("seed") = 1,
-        "A synthetic flight-guidance-like library of `modes` modes (`switchyard synth`).");
+  m.def(
+      "synthetic_library",
+      [](std::size_t modes, std::uint64_t seed, int channels, const std::string& hold_set, double disturbance) {
+        if (hold_set != "disc" && hold_set != "square")
+          throw std::invalid_argument(fmt::format("synthetic_library: hold_set must be 'disc' or 'square', got '{}'", hold_set));
+        return graph::synthetic_library(modes, seed, graph::SynthOptions{channels, hold_set == "disc", disturbance});
+      },
+      py::arg("modes"), py::arg("seed") = 1, py::kw_only(), py::arg("channels") = 2, py::arg("hold_set") = "disc",
+      py::arg("disturbance") = 0.01,
+      "A synthetic flight-guidance-like library of `modes` modes (`switchyard synth`): `channels` guidance channels\n"
+      "besides speed (1-4), holds starting in a disc or a square, a disturbance box of that half-width.");
   m.def("plan", &plan, py::arg("graph"), py::arg("start"), py::arg("target"), py::arg("cost") = "switches",
         py::arg("start_ref") = py::none(), py::arg("target_ref") = py::none(),
         "A mode sequence from start to target: the dict of `switchyard plan --json` (found, sequence, references, switches, ...).");

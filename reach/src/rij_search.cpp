@@ -55,21 +55,23 @@ std::vector<Eigen::VectorXd> consistent_grid_points(const PairSearch& ps, const 
     for (int q = 0; q < N; ++q)
       values(q, l) = std::clamp(ps.glo(l) + (ps.ghi(l) - ps.glo(l)) * static_cast<double>(q) / static_cast<double>(N - 1),
                                 ps.glo(l), ps.ghi(l));
-  std::vector<std::pair<std::size_t, Eigen::VectorXd>> found;
+  std::vector<std::size_t> found;  // grid indices of the consistent points
   EntryScanner scanner(T);
   EquilibriumRows equilibrium(T);
   const bool filter = T.eq_fast && fast.equilibrium_filter;
   Eigen::VectorXd p(dims);
+  auto set_point = [&](std::size_t idx) {  // p = grid point idx
+    for (Eigen::Index l = 0; l < dims; ++l) {
+      p(l) = values(static_cast<Eigen::Index>(idx % n), l);
+      idx /= n;
+    }
+  };
   std::size_t x_fail = 0;
   for (std::size_t ri_idx = 0; ri_idx < ri_count; ++ri_idx) {
     bool started = false;
     for (std::size_t rj_idx = 0; rj_idx < rj_count; ++rj_idx) {
       const std::size_t idx = ri_idx + ri_count * rj_idx;
-      std::size_t rem = idx;
-      for (Eigen::Index l = 0; l < dims; ++l) {
-        p(l) = values(static_cast<Eigen::Index>(rem % n), l);
-        rem /= n;
-      }
+      set_point(idx);
       if (filter) {
         if (rj_idx == 0) equilibrium.reset(p.data());
         if (equilibrium.never_enters(p.data() + mi)) continue;
@@ -84,12 +86,17 @@ std::vector<Eigen::VectorXd> consistent_grid_points(const PairSearch& ps, const 
       }
       const bool entered = fast.entry_scanner ? scanner.entered(p.data() + mi, ps.horizon)
                                               : scan_point(T, p.data(), p.data() + mi, ps.horizon, {&x_fail, false}).entered;
-      if (entered) found.emplace_back(idx, p);
+      if (entered) found.push_back(idx);
     }
   }
-  std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  // In grid index order, each point rebuilt from its digits (the values it was scanned at).
+  std::sort(found.begin(), found.end());
   std::vector<Eigen::VectorXd> good;
-  for (auto& f : found) good.push_back(std::move(f.second));
+  good.reserve(found.size());
+  for (std::size_t idx : found) {
+    set_point(idx);
+    good.push_back(p);
+  }
   return good;
 }
 

@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <set>
@@ -123,8 +124,8 @@ TEST_CASE("plans on the example library are executed by reach::simulate") {
 }
 
 namespace {
-void synthetic_plans(std::size_t modes, std::uint64_t seed) {
-  const ModeLibrary lib = synthetic_library(modes, seed);
+void synthetic_plans(std::size_t modes, std::uint64_t seed, const SynthOptions& family = {}) {
+  const ModeLibrary lib = synthetic_library(modes, seed, family);
   const BuiltGraph b = build_graph(lib);
   const double density = b.graph.edge_density();
   CHECK(density > 0.0);
@@ -149,6 +150,24 @@ void synthetic_plans(std::size_t modes, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("synthetic library: neither empty nor complete, and its plans execute") { synthetic_plans(6, 5); }
+
+TEST_CASE("synthetic library variants: their shape, and their plans execute") {
+  for (int channels : {1, 3, 4}) {
+    CAPTURE(channels);
+    const ModeLibrary lib = synthetic_library(5, 2, SynthOptions{channels, true, 0.01});
+    CHECK(lib.states.size() == static_cast<std::size_t>(2 * channels + 1));
+    for (const auto& m : lib.modes) CHECK(m.reference_dim() == channels + 1);
+    synthetic_plans(6, 5, SynthOptions{channels, true, 0.01});
+  }
+  synthetic_plans(6, 5, SynthOptions{2, false, 0.01});
+  synthetic_plans(6, 5, SynthOptions{2, true, 0.05});
+  // The default family is the published one: options equal to the defaults change nothing.
+  CHECK(library_to_toml(synthetic_library(7, 3, SynthOptions{2, true, 0.01})) == library_to_toml(synthetic_library(7, 3)));
+  CHECK_THROWS_AS(synthetic_library(5, 1, SynthOptions{0, true, 0.01}), std::invalid_argument);
+  CHECK_THROWS_AS(synthetic_library(5, 1, SynthOptions{5, true, 0.01}), std::invalid_argument);
+  CHECK_THROWS_AS(synthetic_library(5, 1, SynthOptions{2, true, -1.0}), std::invalid_argument);
+  CHECK_THROWS_AS(synthetic_library(5, 1, SynthOptions{2, true, std::nan("")}), std::invalid_argument);
+}
 
 TEST_SUITE("long") {
   TEST_CASE("synthetic library of 24 modes: plans execute") { synthetic_plans(24, 5); }

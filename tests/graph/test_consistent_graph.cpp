@@ -297,3 +297,25 @@ TEST_SUITE("long") {
     for (std::uint64_t s = 1; s <= 200; ++s) random_links(60, s, 0.05 + 0.004 * static_cast<double>(s));
   }
 }
+
+TEST_CASE("results given up to the graph: the same graph, each result held once") {
+  // A synthetic library has every kind of pair (transitions, each rejection kind, witnesses,
+  // explanations); product_cover adds cover transitions.
+  for (bool cover : {false, true}) {
+    CAPTURE(cover);
+    const ModeLibrary lib = synthetic_library(9, 7);
+    BuildOptions kept = BuildOptions::from(lib.analysis);
+    kept.graph.product_cover = cover;
+    const BuiltGraph a = build_graph(lib, kept);
+    REQUIRE(a.pairs.size() == 81);
+    std::vector<reach::PairAnalysis> copy = a.pairs;
+    const ConsistentGraph moved = consistent_graph(a.graph.modes, std::move(copy), kept.graph);
+    CHECK(copy.empty());
+    CHECK(graph_json(moved) == graph_json(consistent_graph(a.graph.modes, a.pairs, kept.graph)));
+    BuildOptions given = kept;
+    given.keep_pairs = false;
+    const BuiltGraph b = build_graph(lib, given);
+    CHECK(b.pairs.empty());
+    CHECK(graph_json(b.graph) == graph_json(a.graph));
+  }
+}

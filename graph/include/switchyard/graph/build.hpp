@@ -24,6 +24,11 @@ struct BuildOptions {
   /// pair starts and build_graph throws reach::Cancelled when the running ones have finished.
   /// The Python module sets it on Ctrl-C.
   const std::atomic<bool>* cancel = nullptr;
+  /// Whether BuiltGraph::pairs still holds the N² results once the graph is built. false: they
+  /// are moved into the graph's transitions and rejections (consistent_graph's rvalue
+  /// overload) and `pairs` is empty, so that a large build holds each result once (the
+  /// command line, which reads only the graph).
+  bool keep_pairs = true;
 
   /// The settings a library file carries ([analysis]).
   static BuildOptions from(const AnalysisSettings& settings);

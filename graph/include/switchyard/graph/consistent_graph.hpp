@@ -121,5 +121,10 @@ Box intersection(const Box& a, const Box& b);
 /// Product result lacks its boxes.
 ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names,
                                  const std::vector<reach::PairAnalysis>& pairs, const GraphOptions& options = {});
+/// The same graph from pair results the caller gives up: their reasons, boxes and explanations
+/// are moved into the transitions and rejections instead of copied, and `pairs` is left empty
+/// (a large build then holds each result once).
+ConsistentGraph consistent_graph(const std::vector<std::string>& mode_names, std::vector<reach::PairAnalysis>&& pairs,
+                                 const GraphOptions& options = {});
 
 }  // namespace switchyard::graph
