@@ -10,7 +10,8 @@ switchyard_module(graph SOURCES ${GRAPH_SOURCES}
 file(GLOB_RECURSE SWITCHYARD_ANALYSIS_FILES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/sets/src/* ${PROJECT_SOURCE_DIR}/sets/include/*
   ${PROJECT_SOURCE_DIR}/reach/src/* ${PROJECT_SOURCE_DIR}/reach/include/*
-  ${PROJECT_SOURCE_DIR}/graph/src/store_codec.cpp ${PROJECT_SOURCE_DIR}/graph/src/stored_build.cpp)
+  ${PROJECT_SOURCE_DIR}/graph/src/store_codec.cpp ${PROJECT_SOURCE_DIR}/graph/src/store_names.cpp
+  ${PROJECT_SOURCE_DIR}/graph/src/stored_build.cpp)
 list(SORT SWITCHYARD_ANALYSIS_FILES)
 set(analysis_digests "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS}")
 foreach(f IN LISTS SWITCHYARD_ANALYSIS_FILES)

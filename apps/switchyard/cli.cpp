@@ -133,15 +133,20 @@ sg::ResultStore open_store(const std::string& path, const std::vector<std::strin
   }
 }
 
+std::string store_root_label(const std::string& library_path) {
+  std::error_code ec;
+  const fs::path label = fs::weakly_canonical(library_path, ec);
+  return ec ? library_path : label.string();
+}
+
 sg::StoredBuild build_with_store(const sg::ModeLibrary& lib, const sg::BuildOptions& options, sg::ResultStore& store,
-                                 const std::string& library_path) {
+                                 const std::string& library_path, const StoreBuildFn& build) {
   sg::BuildOptions o = options;
   Progress progress("analysing the pairs the store lacks");
   o.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
-  std::error_code ec;
-  const fs::path label = fs::weakly_canonical(library_path, ec);
   try {
-    sg::StoredBuild b = sg::build_graph_with_store(lib, o, store, ec ? library_path : label.string());
+    sg::StoredBuild b = build ? build(o, store, store_root_label(library_path))
+                              : sg::build_graph_with_store(lib, o, store, store_root_label(library_path));
     progress.finish();
     return b;
   } catch (const sg::StoreError& e) {

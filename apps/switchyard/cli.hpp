@@ -90,9 +90,14 @@ class Outputs;
 /// kBadStore, a path that is an input or an output of the command with kUsage.
 graph::ResultStore open_store(const std::string& path, const std::vector<std::string>& inputs, const Outputs& outputs,
                               bool rebuild);
+/// The root a store build of this library file records (its canonical path).
+std::string store_root_label(const std::string& library_path);
 /// Builds the graph through the store with a progress bar; store errors end with kBadStore.
+/// `build` (default: build_graph_with_store) does the build, from the options with the progress
+/// bar, the store and the root label.
+using StoreBuildFn = std::function<graph::StoredBuild(const graph::BuildOptions&, graph::ResultStore&, const std::string&)>;
 graph::StoredBuild build_with_store(const graph::ModeLibrary& lib, const graph::BuildOptions& options, graph::ResultStore& store,
-                                    const std::string& library_path);
+                                    const std::string& library_path, const StoreBuildFn& build = {});
 /// Numbers for a reader: a vector "[a, b]" and a box "[l, u] x ..." at %.6g (JSON keeps
 /// round-trip precision; these are for messages only).
 std::string g6(const Eigen::VectorXd& v);

@@ -51,6 +51,11 @@ void print_summary(const Out& out, const sg::ModeLibrary& lib, const sg::BuiltGr
   }
 }
 
+void print_store_stats(const Out& out, const std::string& path, const sg::StoreStats& s) {
+  out("store {}: computed {} tubes and {} pairs, read {} tubes and {} pairs\n", path, s.tubes_computed, s.pairs_computed, s.tubes_read,
+      s.pairs_read);
+}
+
 struct GraphArgs {
   std::string library;
   std::optional<std::string> json, dot;
@@ -61,20 +66,38 @@ struct GraphArgs {
 };
 
 #ifdef SWITCHYARD_HAVE_MPI
-// Under mpirun: rank 0 runs the command (outputs, summary) and hands out rows; the other ranks
-// load the same library and compute rows. Any error ends the whole job (MPI_Abort), so that no
-// rank waits forever and rank 0 commits no output.
+void print_mpi_summary(const Out& out, const MpiSession& mpi, const MpiBuildStats& stats) {
+  // Rank 0's own rows are counted too: the bytes are what the workers' rows took.
+  const std::uint64_t pair_bytes = stats.bytes_received - stats.tube_bytes_received;
+  out("mpi: {} ranks ({} threads each), rows computed per rank: {}; sent {} bytes ({} of them stored tubes), received {} bytes ({} of "
+      "them computed tubes) for {} pairs ({:.0f} bytes per pair)\n",
+      mpi.size(), mpi.threads_per_rank(), fmt::join(stats.rows_per_rank, " "), stats.bytes_sent, stats.tube_bytes_sent,
+      stats.bytes_received, stats.tube_bytes_received, stats.pairs_received,
+      stats.pairs_received ? static_cast<double>(pair_bytes) / static_cast<double>(stats.pairs_received) : 0.0);
+  std::vector<double> rs;
+  for (std::size_t i = 0; i < stats.row_seconds.size(); ++i)
+    if (stats.row_seconds[i] > 0) rs.push_back(stats.row_seconds[i]);
+  if (rs.empty()) return;
+  std::sort(rs.begin(), rs.end());
+  const auto at = [&rs](double q) { return rs[static_cast<std::size_t>(q * static_cast<double>(rs.size() - 1))]; };
+  out("mpi: seconds per row ({} rows, a tube and its pairs): min {:.4f}, median {:.4f}, p90 {:.4f}, p99 {:.4f}, max {:.4f}, sum "
+      "{:.3f}\n",
+      rs.size(), at(0), at(0.5), at(0.9), at(0.99), at(1), std::accumulate(rs.begin(), rs.end(), 0.0));
+}
+
+// Under mpirun: rank 0 runs the command (outputs, summary, the store) and hands out rows; the
+// other ranks load the same library and compute rows. Any error ends the whole job
+// (MPI_Abort), so that no rank waits forever and rank 0 commits no output.
 int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
-  // The ranks of one node share its cores: each one's threads get its share.
-  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
-  const int per_node = std::max(1, local ? std::atoi(local) : 1);
-  const int threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(mpi.threads_per_rank()));
   try {
-    if (a.store) throw ExitWith{kUsage, "--store is not supported under MPI yet (run the store build in one process)"};
     if (mpi.rank() != 0) {
       const sg::ModeLibrary lib = load(a.library);
-      serve_graph_mpi_rows(mpi, lib, a.analysis.options(lib));
+      if (a.store) {
+        serve_graph_mpi_store_rows(mpi, lib, a.analysis.options(lib));
+      } else {
+        serve_graph_mpi_rows(mpi, lib, a.analysis.options(lib));
+      }
       return kOk;
     }
     Outputs outputs({a.library});
@@ -83,20 +106,25 @@ int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
     const Out out{outputs.any_stdout()};
     const sg::ModeLibrary lib = load(a.library);
     sg::BuildOptions options = a.analysis.options(lib);
-    Progress progress(fmt::format("analysing {} pairs on {} ranks", lib.modes.size() * lib.modes.size(), mpi.size()));
-    options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
     MpiBuildStats stats;
-    const sg::BuiltGraph b = build_graph_mpi_root(mpi, lib, options, stats);
-    progress.finish();
+    sg::BuiltGraph b;
+    std::optional<sg::StoreStats> store_stats;
+    if (a.store) {
+      sg::ResultStore store = open_store(*a.store, {a.library}, outputs, a.rebuild_store);
+      sg::StoredBuild sb = build_with_store(lib, options, store, a.library, [&](const sg::BuildOptions& o, sg::ResultStore& st, const std::string& root) {
+        return build_graph_mpi_store_root(mpi, lib, o, st, root, stats);
+      });
+      b = std::move(sb.built);
+      store_stats = sb.stats;
+    } else {
+      Progress progress(fmt::format("analysing {} pairs on {} ranks", lib.modes.size() * lib.modes.size(), mpi.size()));
+      options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
+      b = build_graph_mpi_root(mpi, lib, options, stats);
+      progress.finish();
+    }
     print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
-    out("mpi: {} ranks ({} threads each), rows computed per rank: {}; received {} bytes for {} pairs ({:.0f} bytes per pair)\n",
-        mpi.size(), threads, fmt::join(stats.rows_per_rank, " "), stats.bytes_received, stats.pairs_received,
-        stats.pairs_received ? static_cast<double>(stats.bytes_received) / static_cast<double>(stats.pairs_received) : 0.0);
-    std::vector<double> rs = stats.row_seconds;
-    std::sort(rs.begin(), rs.end());
-    const auto at = [&rs](double q) { return rs[static_cast<std::size_t>(q * static_cast<double>(rs.size() - 1))]; };
-    out("mpi: seconds per row (a tube and {} pairs): min {:.4f}, median {:.4f}, p90 {:.4f}, p99 {:.4f}, max {:.4f}, sum {:.3f}\n",
-        lib.modes.size(), at(0), at(0.5), at(0.9), at(0.99), at(1), std::accumulate(rs.begin(), rs.end(), 0.0));
+    if (store_stats) print_store_stats(out, *a.store, *store_stats);
+    print_mpi_summary(out, mpi, stats);
     if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
     Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
     outputs.commit();
@@ -137,8 +165,7 @@ int run_graph(const GraphArgs& a) {
     sg::StoredBuild sb = build_with_store(lib, options, store, a.library);
     b = std::move(sb.built);
     print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
-    out("store {}: computed {} tubes and {} pairs, read {} tubes and {} pairs\n", *a.store, sb.stats.tubes_computed,
-        sb.stats.pairs_computed, sb.stats.tubes_read, sb.stats.pairs_read);
+    print_store_stats(out, *a.store, sb.stats);
   } else {
     b = build(lib, options);
     print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);

@@ -3,11 +3,16 @@
 #include <atomic>
 #include <cmath>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <switchyard/reach/sweep.hpp>
 
 #include "cli.hpp"
+
+#ifdef SWITCHYARD_HAVE_MPI
+#include "mpi/sweep_mpi.hpp"
+#endif
 
 namespace switchyard::cli {
 
@@ -30,65 +35,141 @@ double axis(const Box& window, Eigen::Index k, int g, int grid) {
   return grid == 1 ? (lo + hi) / 2 : lo + (hi - lo) * g / (grid - 1);
 }
 
-int run_sweep(const SweepArgs& a) {
-  Outputs outputs({a.library});
-  sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
-  const Out out{outputs.any_stdout()};
-  const sg::ModeLibrary lib = load(a.library);
+// What every rank of a sweep computes from the arguments: the pair, its tube, the grid.
+struct Sweep {
+  sg::ModeLibrary lib;
+  std::uint32_t i = 0, j = 0;
+  Eigen::Index di = 0, dj = 0;
+  int grid = 1;
+  std::size_t count = 0;
+  sg::BuildOptions options;
+  sr::ModeTube tube;
+  sr::PairAnalysis pa;
+  Box wi, wj;
+
+  const sr::SetpointMode& from() const { return lib.modes[i]; }
+  const sr::SetpointMode& to() const { return lib.modes[j]; }
+  // The references of grid point c: coordinate k of (r_i, r_j) takes grid step (c / grid^k) % grid.
+  void references(std::size_t c, Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    x.resize(di);
+    y.resize(dj);
+    for (Eigen::Index k = 0; k < di + dj; ++k) {
+      const int gk = static_cast<int>(c % static_cast<std::size_t>(grid));
+      c /= static_cast<std::size_t>(grid);
+      if (k < di) {
+        x(k) = axis(wi, k, gk, grid);
+      } else {
+        y(k - di) = axis(wj, k - di, gk, grid);
+      }
+    }
+  }
+  sr::ConsistencyResult point(std::size_t c) const {
+    Eigen::VectorXd x, y;
+    references(c, x, y);
+    return sr::consistent_switch(from(), to(), x, y, tube, {options.pair.horizon});
+  }
+};
+
+// Loads the library and computes the tube and the pair analysis (whose table the points then
+// use from the tube's cache).
+Sweep prepare(const SweepArgs& a) {
+  sg::ModeLibrary lib = load(a.library);
   const std::uint32_t i = mode_index(lib, a.from, "--from"), j = mode_index(lib, a.to, "--to");
   const sr::SetpointMode& mi = lib.modes[i];
   const sr::SetpointMode& mj = lib.modes[j];
-  const Eigen::Index di = mi.reference_dim(), dj = mj.reference_dim(), d = di + dj;
-  const double total = std::pow(static_cast<double>(a.grid), static_cast<double>(d));
-  if (total > 1e6) throw ExitWith{kUsage, fmt::format("--grid {}: {}^{} = {:.4g} reference pairs is more than 10^6", a.grid, a.grid, d, total)};
-  const sg::BuildOptions o = a.analysis.options(lib);
-  const sr::ModeTube tube = sr::mode_tube(mi, o.tube);
-  const sr::PairAnalysis pa = sr::analyse_pair(mi, mj, tube, o.pair);
-  const auto count = static_cast<std::size_t>(total);
-  std::vector<sr::ConsistencyResult> results(count);
-  std::vector<Eigen::VectorXd> ri(count), rj(count);
-  const Box wi = sr::sweep_window(mi.references, a.extent), wj = sr::sweep_window(mj.references, a.extent);
-  Progress progress(fmt::format("sweeping {} reference pairs", count));
-  std::atomic<std::size_t> done{0};
-  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t c) {
-    std::size_t rest = c;
-    Eigen::VectorXd x(di), y(dj);
-    for (Eigen::Index k = 0; k < d; ++k) {
-      const int gk = static_cast<int>(rest % static_cast<std::size_t>(a.grid));
-      rest /= static_cast<std::size_t>(a.grid);
-      if (k < di) {
-        x(k) = axis(wi, k, gk, a.grid);
-      } else {
-        y(k - di) = axis(wj, k - di, gk, a.grid);
-      }
-    }
-    results[c] = sr::consistent_switch(mi, mj, x, y, tube, {o.pair.horizon});
-    ri[c] = x;
-    rj[c] = y;
-    progress(++done, count);
-  });
-  progress.finish();
+  const Eigen::Index di = mi.reference_dim(), dj = mj.reference_dim();
+  const double total = std::pow(static_cast<double>(a.grid), static_cast<double>(di + dj));
+  if (total > 1e6)
+    throw ExitWith{kUsage, fmt::format("--grid {}: {}^{} = {:.4g} reference pairs is more than 10^6", a.grid, a.grid, di + dj, total)};
+  sg::BuildOptions o = a.analysis.options(lib);
+  sr::ModeTube tube = sr::mode_tube(mi, o.tube);
+  sr::PairAnalysis pa = sr::analyse_pair(mi, mj, tube, o.pair);
+  Box wi = sr::sweep_window(mi.references, a.extent), wj = sr::sweep_window(mj.references, a.extent);
+  return Sweep{std::move(lib), i, j, di, dj, a.grid, static_cast<std::size_t>(total), std::move(o), std::move(tube), std::move(pa),
+               std::move(wi), std::move(wj)};
+}
+
+// The summary and the CSV (one row per point, in grid order).
+void report(const Out& out, const Sweep& s, const std::vector<sr::ConsistencyResult>& results, sg::OutputFile* csv_out) {
+  const sr::SetpointMode& mi = s.from();
+  const sr::SetpointMode& mj = s.to();
   std::size_t nc = 0, nn = 0, nu = 0;
   std::string csv;
-  for (Eigen::Index k = 0; k < di; ++k) csv += fmt::format("r_{}_{},", mi.name, k);
-  for (Eigen::Index k = 0; k < dj; ++k) csv += fmt::format("r_{}_{},", mj.name, k);
+  for (Eigen::Index k = 0; k < s.di; ++k) csv += fmt::format("r_{}_{},", mi.name, k);
+  for (Eigen::Index k = 0; k < s.dj; ++k) csv += fmt::format("r_{}_{},", mj.name, k);
   csv += "verdict,entry_lower,entry_upper\n";
-  for (std::size_t c = 0; c < count; ++c) {
+  Eigen::VectorXd x, y;
+  for (std::size_t c = 0; c < s.count; ++c) {
     const auto& r = results[c];
     nc += r.verdict == sr::Consistency::Consistent;
     nn += r.verdict == sr::Consistency::NotConsistent;
     nu += r.verdict == sr::Consistency::Unknown;
-    for (Eigen::Index k = 0; k < di; ++k) csv += fmt::format("{},", ri[c](k));
-    for (Eigen::Index k = 0; k < dj; ++k) csv += fmt::format("{},", rj[c](k));
+    s.references(c, x, y);
+    for (Eigen::Index k = 0; k < s.di; ++k) csv += fmt::format("{},", x(k));
+    for (Eigen::Index k = 0; k < s.dj; ++k) csv += fmt::format("{},", y(k));
     csv += fmt::format("{},{},{}\n", sr::to_string(r.verdict), r.entry_lower, r.entry_upper);
   }
-  out("sweep ({}, {}): {} reference pairs: {} {}, {} {}, {} {}\n", mi.name, mj.name, count, nc,
+  out("sweep ({}, {}): {} reference pairs: {} {}, {} {}, {} {}\n", mi.name, mj.name, s.count, nc,
       sr::to_string(sr::Consistency::Consistent), nn, sr::to_string(sr::Consistency::NotConsistent), nu,
       sr::to_string(sr::Consistency::Unknown));
-  out("analyse_pair: R^ij is {}{}: {}\n", sr::to_string(pa.shape),
-      pa.from_refs && pa.to_refs ? fmt::format(" ({} x {})", g6(*pa.from_refs), g6(*pa.to_refs)) : std::string(),
-      pa.reason);
+  out("analyse_pair: R^ij is {}{}: {}\n", sr::to_string(s.pa.shape),
+      s.pa.from_refs && s.pa.to_refs ? fmt::format(" ({} x {})", g6(*s.pa.from_refs), g6(*s.pa.to_refs)) : std::string(),
+      s.pa.reason);
   Outputs::write(csv_out, csv_out != nullptr ? csv : std::string());
+}
+
+#ifdef SWITCHYARD_HAVE_MPI
+// Under mpirun: every rank prepares the same sweep; rank 0 hands out chunks of points, computes
+// chunks itself and writes the outputs. Any error ends the whole job (MPI_Abort).
+int run_sweep_mpi(const SweepArgs& a, const MpiSession& mpi) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(mpi.threads_per_rank()));
+  try {
+    if (mpi.rank() != 0) {
+      const Sweep s = prepare(a);
+      serve_sweep_points_mpi(mpi, s.count, [&s](std::size_t c) { return s.point(c); });
+      return kOk;
+    }
+    Outputs outputs({a.library});
+    sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
+    const Out out{outputs.any_stdout()};
+    const Sweep s = prepare(a);
+    Progress progress(fmt::format("sweeping {} reference pairs on {} ranks", s.count, mpi.size()));
+    WorkQueueStats stats;
+    const std::vector<sr::ConsistencyResult> results = sweep_points_mpi_root(
+        mpi, s.count, [&s](std::size_t c) { return s.point(c); }, [&progress](std::size_t d, std::size_t t) { progress(d, t); },
+        stats);
+    progress.finish();
+    report(out, s, results, csv_out);
+    out("mpi: {} ranks ({} threads each), chunks computed per rank: {}; sent {} bytes, received {} bytes for {} points\n", mpi.size(),
+        mpi.threads_per_rank(), fmt::join(stats.items_per_rank, " "), stats.bytes_sent, stats.bytes_received, s.count);
+    outputs.commit();
+    return kOk;
+  } catch (const ExitWith& e) {
+    mpi.abort(e.code, e.message);
+  } catch (const std::exception& e) {
+    mpi.abort(kInternal, fmt::format("internal error: {}", e.what()));
+  }
+}
+#endif
+
+int run_sweep(const SweepArgs& a) {
+#ifdef SWITCHYARD_HAVE_MPI
+  const MpiSession mpi;
+  if (mpi.active()) return run_sweep_mpi(a, mpi);
+#endif
+  Outputs outputs({a.library});
+  sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
+  const Out out{outputs.any_stdout()};
+  const Sweep s = prepare(a);
+  std::vector<sr::ConsistencyResult> results(s.count);
+  Progress progress(fmt::format("sweeping {} reference pairs", s.count));
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(std::size_t{0}, s.count, [&](std::size_t c) {
+    results[c] = s.point(c);
+    progress(++done, s.count);
+  });
+  progress.finish();
+  report(out, s, results, csv_out);
   outputs.commit();
   return kOk;
 }

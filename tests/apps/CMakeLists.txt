@@ -106,13 +106,19 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(cli_store_failures PROPERTIES LABELS "unit;cli" TIMEOUT 600)
 endif()
 
-# --- graph over MPI (docs/graph.md): 2 and 3 ranks against one process, a killed rank ---------
+# --- graph and sweep over MPI (docs/graph.md): 2 and 3 ranks against one process, a killed rank; with the store
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI COMPONENTS CXX QUIET)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE AND Python3_Interpreter_FOUND)
   add_test(NAME cli_mpi_graph COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.py ${MPIEXEC_EXECUTABLE} ${SY}
     ${OUT}/mpi)
   set_tests_properties(cli_mpi_graph PROPERTIES LABELS "unit;cli" TIMEOUT 600)
+  add_test(NAME cli_mpi_store COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_store_cli.py ${MPIEXEC_EXECUTABLE} ${SY}
+    ${OUT}/mpi-store)
+  set_tests_properties(cli_mpi_store PROPERTIES LABELS "unit;cli" TIMEOUT 600)
+  add_test(NAME cli_mpi_sweep COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep_cli.py ${MPIEXEC_EXECUTABLE} ${SY}
+    ${EX} ${OUT}/mpi-sweep)
+  set_tests_properties(cli_mpi_sweep PROPERTIES LABELS "unit;cli" TIMEOUT 600)
 endif()
 
 # switchyard explain: the hold case (hold-tight.toml) names its limiting bound, margin and hint;

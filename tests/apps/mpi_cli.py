@@ -9,16 +9,15 @@ usage: mpi_cli.py MPIEXEC SWITCHYARD WORK_DIR
 """
 import os
 import shutil
-import signal
 import subprocess
 import sys
-import time
+
+from mpi_util import ENV as env, kill_rank
+from mpi_util import mpirun as mpirun_k
 
 MPIEXEC, SY, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
-env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl="self,tcp",
-           OMPI_MCA_btl_tcp_if_include="lo", OMPI_MCA_oob_tcp_if_include="lo")
 failures = []
 
 
@@ -27,7 +26,7 @@ def path(name):
 
 
 def mpirun(k, args):
-    return [MPIEXEC, "-n", str(k), "--oversubscribe", SY] + args
+    return mpirun_k(MPIEXEC, k, [SY] + args)
 
 
 lib = path("lib.toml")
@@ -44,54 +43,16 @@ for k in (2, 3):
         failures.append(f"{k} ranks: no MPI summary line: {p.stdout[-500:]}")
 
 
-def rank_of(pid):
-    try:
-        with open(f"/proc/{pid}/environ", "rb") as f:
-            for item in f.read().split(b"\0"):
-                if item.startswith(b"OMPI_COMM_WORLD_RANK="):
-                    return int(item.split(b"=")[1])
-    except OSError:
-        pass
-    return None
-
-
-def descendants(pid):
-    out, todo = [], [pid]
-    while todo:
-        p = todo.pop()
-        try:
-            with open(f"/proc/{p}/task/{p}/children") as f:
-                kids = [int(x) for x in f.read().split()]
-        except OSError:
-            kids = []
-        out += kids
-        todo += kids
-    return out
-
-
 # A run long enough to be killed in the middle (300 modes: several seconds on any machine).
 big = path("big.toml")
 subprocess.run([SY, "synth", "--modes", "300", "--seed", "3", "--no-density", "-o", big], check=True, capture_output=True)
 out = path("killed.json")
 job = subprocess.Popen(mpirun(2, ["graph", big, "--json", out]), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-victim = None
-deadline = time.time() + 60
-while victim is None and time.time() < deadline and job.poll() is None:
-    for pid in descendants(job.pid):
-        if rank_of(pid) == 1:
-            victim = pid
-    time.sleep(0.2)
-if victim is None:
-    failures.append("could not find the process of rank 1")
-else:
-    time.sleep(0.5)
-    try:
-        os.kill(victim, signal.SIGKILL)
-    except ProcessLookupError:
-        failures.append("rank 1 ended before it could be killed: the run is too short for this test")
-        victim = None
+problem = kill_rank(job, 1)
+if problem:
+    failures.append(problem)
 _, err = job.communicate(timeout=300)
-if victim is not None:
+if problem is None:
     if job.returncode == 0:
         failures.append("a killed rank: the job still exited 0")
     if not err.strip():

@@ -10,23 +10,21 @@
 #include <switchyard/graph/build.hpp>
 #include <switchyard/graph/library.hpp>
 #include <switchyard/graph/result_store.hpp>
+#include <switchyard/graph/store_names.hpp>
+#include <switchyard/graph/store_session.hpp>
+#include <switchyard/reach/mode_tube.hpp>
+#include <switchyard/reach/pair_analysis.hpp>
 
 namespace switchyard::graph {
-
-/// What a stored build read and what it computed.
-struct StoreStats {
-  std::size_t tubes_computed = 0, tubes_read = 0;
-  std::size_t pairs_computed = 0, pairs_read = 0;
-};
-
-struct StoredBuild {
-  BuiltGraph built;
-  StoreStats stats;
-};
 
 /// A fingerprint of the analysis code this program was built from (the sources of sets and
 /// reach, the compiler and the build type): part of the settings key.
 std::string_view analysis_code_version();
+
+/// The pair (i, j) analysed on the placeholder-named modes and encoded as the store keeps it
+/// (store_text). `tube` is mode_tube(modes.sources[i], ...) or its decoded stored form.
+std::string analyse_stored_pair(const PlaceholderModes& modes, std::size_t i, std::size_t j, const reach::ModeTube& tube,
+                                const reach::PairOptions& options);
 
 /// The build of `library` with `store`: the modes are looked up by content (their names and
 /// their order do not matter), the missing tubes and pairs are computed (in parallel) and
