@@ -9,12 +9,15 @@
 #include <algorithm>
 #include <bit>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include <switchyard/graph.hpp>
 #include <switchyard/graph/result_store.hpp>
 #include <switchyard/graph/store_codec.hpp>
+#include <switchyard/graph/assumption1.hpp>
+#include <switchyard/graph/store_session.hpp>
 #include <switchyard/graph/stored_build.hpp>
 
 using namespace switchyard;
@@ -207,4 +210,71 @@ TEST_CASE("gc deletes exactly the rows no root reaches") {
   const StoreInfo after = store.info(true);
   CHECK(after.pairs == 16);
   CHECK(build_graph_with_store(smaller, o, store, "lib").stats.pairs_computed == 0);
+}
+
+TEST_CASE("a StoreSession whose rows are computed elsewhere gives build_graph's graph and the rows build_graph_with_store writes") {
+  ModeLibrary lib = synthetic_library(6, 3);
+  lib.modes.push_back(lib.modes[1]);
+  lib.modes.back().name = "copy_of_1";
+  const std::size_t n = lib.modes.size();
+  const BuildOptions o = BuildOptions::from(lib.analysis);
+  const std::string expected = json_text(build_graph(lib, o).graph);
+  TempStore t("switchyard-test-store-session.sqlite"), t_ref("switchyard-test-store-session-ref.sqlite");
+  {
+    ResultStore store(t.path, {});
+    StoreSession session(lib, o, store);
+    REQUIRE(session.rows().size() == 6);  // the copy shares the rows of mode 1
+    CHECK(session.representative(6) == 1);
+    // As a worker does it (graph_mpi.cpp): its own placeholder modes, the rows in reverse order.
+    const PlaceholderModes worker = placeholder_modes(lib);
+    reach::PairOptions po = o.pair;
+    po.keep_table = false;
+    for (std::size_t r = session.rows().size(); r-- > 0;) {
+      const StoreSession::Row& row = session.rows()[r];
+      CHECK(row.targets.size() == 6);
+      CHECK(session.take_stored_tube(r).empty());
+      const reach::ModeTube tube = reach::mode_tube(worker.sources[row.from], o.tube);
+      session.put_tube(row.from, encode_mode_tube(tube));
+      for (std::size_t j : row.targets) session.put_pair(row.from, j, analyse_stored_pair(worker, row.from, j, tube, po));
+    }
+    std::vector<reach::InvarianceResult> assumption1(n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (session.representative(i) == i) assumption1[i] = mode_assumption1(lib.modes[i], o.tube, nullptr);
+    const StoredBuild b = session.finish("lib", std::move(assumption1));
+    CHECK(b.stats.pairs_computed == 36);
+    CHECK(b.stats.tubes_computed == 6);
+    CHECK(json_text(b.built.graph) == expected);
+  }
+  ResultStore store(t.path, {});
+  const StoredBuild warm = build_graph_with_store(lib, o, store, "lib");
+  CHECK(warm.stats.pairs_computed == 0);
+  CHECK(warm.stats.tubes_computed == 0);
+  CHECK(json_text(warm.built.graph) == expected);
+  // The same bytes as a store that build_graph_with_store filled.
+  ResultStore ref(t_ref.path, {});
+  (void)build_graph_with_store(lib, o, ref, "lib");
+  std::vector<std::string> canonical;
+  for (const auto& m : lib.modes) canonical.push_back(mode_canonical_bytes(m));
+  const std::string settings = settings_canonical_bytes(o, analysis_code_version());
+  const std::vector<StoreId> ids = store.mode_ids(canonical), ref_ids = ref.mode_ids(canonical);
+  const StoreId s = store.settings_id(settings), s_ref = ref.settings_id(settings);
+  for (std::size_t i = 0; i < 6; ++i) CHECK(store.tube(s, ids[i]) == ref.tube(s_ref, ref_ids[i]));
+  auto by_pair = [](std::vector<StoredPair> pairs, const std::vector<StoreId>& id) {
+    std::map<std::pair<std::size_t, std::size_t>, std::string> out;
+    auto index = [&](StoreId x) { return static_cast<std::size_t>(std::find(id.begin(), id.end(), x) - id.begin()); };
+    for (StoredPair& p : pairs) out[{index(p.from), index(p.to)}] = std::move(p.bytes);
+    return out;
+  };
+  const auto pairs = by_pair(store.pairs(s, ids), ids);
+  CHECK(pairs.size() == 36);
+  CHECK(pairs == by_pair(ref.pairs(s_ref, ref_ids), ref_ids));
+}
+
+TEST_CASE("StoreSession::finish refuses a session whose missing pairs were not all put") {
+  const ModeLibrary lib = synthetic_library(3, 1);
+  const BuildOptions o = BuildOptions::from(lib.analysis);
+  TempStore t("switchyard-test-store-session-missing.sqlite");
+  ResultStore store(t.path, {});
+  StoreSession session(lib, o, store);
+  CHECK_THROWS_AS(session.finish("lib", std::vector<reach::InvarianceResult>(3)), std::logic_error);
 }
