@@ -4,9 +4,6 @@
 
 #include <algorithm>
 #include <numeric>
-#include <thread>
-
-#include <tbb/global_control.h>
 
 #ifdef SWITCHYARD_HAVE_MIMALLOC
 #include <mimalloc.h>
@@ -86,54 +83,47 @@ void print_mpi_summary(const Out& out, const MpiSession& mpi, const MpiBuildStat
 }
 
 // Under mpirun: rank 0 runs the command (outputs, summary, the store) and hands out rows; the
-// other ranks load the same library and compute rows. Any error ends the whole job
-// (MPI_Abort), so that no rank waits forever and rank 0 commits no output.
+// other ranks load the same library and compute rows (run_rank: any error ends the whole job).
 int run_graph_mpi(const GraphArgs& a, const MpiSession& mpi) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(mpi.threads_per_rank()));
-  try {
-    if (mpi.rank() != 0) {
-      const sg::ModeLibrary lib = load(a.library);
-      if (a.store) {
-        serve_graph_mpi_store_rows(mpi, lib, a.analysis.options(lib));
-      } else {
-        serve_graph_mpi_rows(mpi, lib, a.analysis.options(lib));
-      }
-      return kOk;
-    }
-    Outputs outputs({a.library});
-    sg::OutputFile* json = outputs.add("--json", a.json);
-    sg::OutputFile* dot = outputs.add("--dot", a.dot);
-    const Out out{outputs.any_stdout()};
+  if (mpi.rank() != 0) {
     const sg::ModeLibrary lib = load(a.library);
-    sg::BuildOptions options = a.analysis.options(lib);
-    MpiBuildStats stats;
-    sg::BuiltGraph b;
-    std::optional<sg::StoreStats> store_stats;
     if (a.store) {
-      sg::ResultStore store = open_store(*a.store, {a.library}, outputs, a.rebuild_store);
-      sg::StoredBuild sb = build_with_store(lib, options, store, a.library, [&](const sg::BuildOptions& o, sg::ResultStore& st, const std::string& root) {
-        return build_graph_mpi_store_root(mpi, lib, o, st, root, stats);
-      });
-      b = std::move(sb.built);
-      store_stats = sb.stats;
+      serve_graph_mpi_store_rows(mpi, lib, a.analysis.options(lib));
     } else {
-      Progress progress(fmt::format("analysing {} pairs on {} ranks", lib.modes.size() * lib.modes.size(), mpi.size()));
-      options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
-      b = build_graph_mpi_root(mpi, lib, options, stats);
-      progress.finish();
+      serve_graph_mpi_rows(mpi, lib, a.analysis.options(lib));
     }
-    print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
-    if (store_stats) print_store_stats(out, *a.store, *store_stats);
-    print_mpi_summary(out, mpi, stats);
-    if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
-    Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
-    outputs.commit();
     return kOk;
-  } catch (const ExitWith& e) {
-    mpi.abort(e.code, e.message);
-  } catch (const std::exception& e) {
-    mpi.abort(kInternal, fmt::format("internal error: {}", e.what()));
   }
+  Outputs outputs({a.library});
+  sg::OutputFile* json = outputs.add("--json", a.json);
+  sg::OutputFile* dot = outputs.add("--dot", a.dot);
+  const Out out{outputs.any_stdout()};
+  const sg::ModeLibrary lib = load(a.library);
+  sg::BuildOptions options = a.analysis.options(lib);
+  MpiBuildStats stats;
+  sg::BuiltGraph b;
+  std::optional<sg::StoreStats> store_stats;
+  if (a.store) {
+    sg::ResultStore store = open_store(*a.store, {a.library}, outputs, a.rebuild_store);
+    sg::StoredBuild sb =
+        build_with_store(lib, options, store, a.library, [&](const sg::BuildOptions& o, sg::ResultStore& st, const std::string& root) {
+          return build_graph_mpi_store_root(mpi, lib, o, st, root, stats);
+        });
+    b = std::move(sb.built);
+    store_stats = sb.stats;
+  } else {
+    Progress progress(fmt::format("analysing {} pairs on {} ranks", lib.modes.size() * lib.modes.size(), mpi.size()));
+    options.progress = [&progress](std::size_t d, std::size_t t) { progress(d, t); };
+    b = build_graph_mpi_root(mpi, lib, options, stats);
+    progress.finish();
+  }
+  print_summary(out, lib, b, a.verbose || lib.modes.size() <= 20);
+  if (store_stats) print_store_stats(out, *a.store, *store_stats);
+  print_mpi_summary(out, mpi, stats);
+  if (json != nullptr) sg::write_graph_json(b.graph, json->stream());
+  Outputs::write(dot, dot != nullptr ? sg::graph_dot(b.graph) : std::string());
+  outputs.commit();
+  return kOk;
 }
 #endif
 
@@ -151,7 +141,7 @@ int run_graph(const GraphArgs& a) {
   use_large_pages();
 #ifdef SWITCHYARD_HAVE_MPI
   const MpiSession mpi;
-  if (mpi.active()) return run_graph_mpi(a, mpi);
+  if (mpi.active()) return run_rank(mpi, [&] { return run_graph_mpi(a, mpi); });
 #endif
   Outputs outputs({a.library});
   sg::OutputFile* json = outputs.add("--json", a.json);

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <cmath>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <switchyard/reach/sweep.hpp>
@@ -120,42 +119,34 @@ void report(const Out& out, const Sweep& s, const std::vector<sr::ConsistencyRes
 
 #ifdef SWITCHYARD_HAVE_MPI
 // Under mpirun: every rank prepares the same sweep; rank 0 hands out chunks of points, computes
-// chunks itself and writes the outputs. Any error ends the whole job (MPI_Abort).
+// chunks itself and writes the outputs (run_rank: any error ends the whole job).
 int run_sweep_mpi(const SweepArgs& a, const MpiSession& mpi) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(mpi.threads_per_rank()));
-  try {
-    if (mpi.rank() != 0) {
-      const Sweep s = prepare(a);
-      serve_sweep_points_mpi(mpi, s.count, [&s](std::size_t c) { return s.point(c); });
-      return kOk;
-    }
-    Outputs outputs({a.library});
-    sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
-    const Out out{outputs.any_stdout()};
+  if (mpi.rank() != 0) {
     const Sweep s = prepare(a);
-    Progress progress(fmt::format("sweeping {} reference pairs on {} ranks", s.count, mpi.size()));
-    WorkQueueStats stats;
-    const std::vector<sr::ConsistencyResult> results = sweep_points_mpi_root(
-        mpi, s.count, [&s](std::size_t c) { return s.point(c); }, [&progress](std::size_t d, std::size_t t) { progress(d, t); },
-        stats);
-    progress.finish();
-    report(out, s, results, csv_out);
-    out("mpi: {} ranks ({} threads each), chunks computed per rank: {}; sent {} bytes, received {} bytes for {} points\n", mpi.size(),
-        mpi.threads_per_rank(), fmt::join(stats.items_per_rank, " "), stats.bytes_sent, stats.bytes_received, s.count);
-    outputs.commit();
+    serve_sweep_points_mpi(mpi, s.count, [&s](std::size_t c) { return s.point(c); });
     return kOk;
-  } catch (const ExitWith& e) {
-    mpi.abort(e.code, e.message);
-  } catch (const std::exception& e) {
-    mpi.abort(kInternal, fmt::format("internal error: {}", e.what()));
   }
+  Outputs outputs({a.library});
+  sg::OutputFile* csv_out = outputs.add("--csv", a.csv);
+  const Out out{outputs.any_stdout()};
+  const Sweep s = prepare(a);
+  Progress progress(fmt::format("sweeping {} reference pairs on {} ranks", s.count, mpi.size()));
+  WorkQueueStats stats;
+  const std::vector<sr::ConsistencyResult> results = sweep_points_mpi_root(
+      mpi, s.count, [&s](std::size_t c) { return s.point(c); }, [&progress](std::size_t d, std::size_t t) { progress(d, t); }, stats);
+  progress.finish();
+  report(out, s, results, csv_out);
+  out("mpi: {} ranks ({} threads each), chunks computed per rank: {}; sent {} bytes, received {} bytes for {} points\n", mpi.size(),
+      mpi.threads_per_rank(), fmt::join(stats.items_per_rank, " "), stats.bytes_sent, stats.bytes_received, s.count);
+  outputs.commit();
+  return kOk;
 }
 #endif
 
 int run_sweep(const SweepArgs& a) {
 #ifdef SWITCHYARD_HAVE_MPI
   const MpiSession mpi;
-  if (mpi.active()) return run_sweep_mpi(a, mpi);
+  if (mpi.active()) return run_rank(mpi, [&] { return run_sweep_mpi(a, mpi); });
 #endif
   Outputs outputs({a.library});
   sg::OutputFile* csv_out = outputs.add("--csv", a.csv);

@@ -12,7 +12,7 @@ import shutil
 import subprocess
 import sys
 
-from mpi_util import ENV as env, kill_rank
+from mpi_util import ENV as env, kill_rank, killed_job_failures
 from mpi_util import mpirun as mpirun_k
 
 MPIEXEC, SY, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -53,15 +53,7 @@ if problem:
     failures.append(problem)
 _, err = job.communicate(timeout=300)
 if problem is None:
-    if job.returncode == 0:
-        failures.append("a killed rank: the job still exited 0")
-    if not err.strip():
-        failures.append("a killed rank: no message")
-    if os.path.exists(out):
-        failures.append("a killed rank: an output file was left")
-    left = [n for n in os.listdir(WORK) if ".tmp" in n]
-    if left:
-        failures.append(f"a killed rank: temporary files left: {left}")
+    failures += killed_job_failures(job, err, out, WORK)
 
 for f in failures:
     print("FAIL:", f)

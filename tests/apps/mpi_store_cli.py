@@ -6,6 +6,7 @@
   computed): every JSON is byte for byte the one of the one-process run without the store, and
   every store line (what was computed and read) is the one of a one-process run on a store in
   the same state;
+- a file that is not a store: exit 7 from the job with the message, no output;
 - a rank killed mid-run (SIGKILL to rank 1): a non-zero exit, a message, no output file; the
   store then passes `store info --verify`, and a one-process run on it writes the JSON of a
   build without the store and computes only what the store lacks.
@@ -18,7 +19,7 @@ import shutil
 import subprocess
 import sys
 
-from mpi_util import ENV, kill_rank, mpirun
+from mpi_util import ENV, kill_rank, killed_job_failures, mpirun
 
 MPIEXEC, SY, WORK = sys.argv[1], sys.argv[2], sys.argv[3]
 shutil.rmtree(WORK, ignore_errors=True)
@@ -95,6 +96,15 @@ for k in (2, 3):
             failures.append(f"{k} ranks, {step}: no MPI summary line: {out[-500:]}")
     run(["store", "info", store, "--verify"], f"{k} ranks: store info --verify")
 
+# --- an unusable store: exit 7 from the job, a message, no output -------------------------------
+bad, bad_out = path("bad.sqlite"), path("bad.json")
+with open(bad, "w") as f:
+    f.write("not a SQLite database\n")
+p = subprocess.run(mpirun(MPIEXEC, 2, [SY, "graph", lib, "--store", bad, "--json", bad_out]), capture_output=True, text=True, env=ENV,
+                   timeout=600)
+if p.returncode != 7 or "not a SQLite database" not in p.stderr or os.path.exists(bad_out):
+    failures.append(f"a foreign file as the store under MPI: exit {p.returncode}, output left: {os.path.exists(bad_out)}\n{p.stderr[-1000:]}")
+
 # --- a rank killed mid-run ----------------------------------------------------------------------
 big = path("big.toml")
 BIG = 300  # 90 000 pairs: several seconds on any machine
@@ -108,15 +118,7 @@ if problem:
     failures.append(problem)
 _, err = job.communicate(timeout=300)
 if problem is None:
-    if job.returncode == 0:
-        failures.append("a killed rank: the job still exited 0")
-    if not err.strip():
-        failures.append("a killed rank: no message")
-    if os.path.exists(out):
-        failures.append("a killed rank: an output file was left")
-    left = [n for n in os.listdir(WORK) if ".tmp" in n]
-    if left:
-        failures.append(f"a killed rank: temporary files left: {left}")
+    failures += killed_job_failures(job, err, out, WORK)
     run(["store", "info", store, "--verify"], "after a killed rank: store info --verify")
     counts = store_line(run(["graph", big, "--store", store, "--json", path("after.json")], "after a killed rank: one process"), store)
     same_file(path("after.json"), path("big-ref.json"), "after a killed rank: the one-process run on the store")

@@ -56,3 +56,19 @@ def kill_rank(job, rank, after=0.5, timeout=60):
     except ProcessLookupError:
         return f"rank {rank} ended before it could be killed: the run is too short for this test"
     return None
+
+
+def killed_job_failures(job, err, output, work):
+    """What is wrong with a finished job one of whose ranks was killed: it must exit non-zero with
+    a message, and leave neither its output nor a temporary file in `work`."""
+    failures = []
+    if job.returncode == 0:
+        failures.append("a killed rank: the job still exited 0")
+    if not err.strip():
+        failures.append("a killed rank: no message")
+    if os.path.exists(output):
+        failures.append("a killed rank: an output file was left")
+    left = [n for n in os.listdir(work) if ".tmp" in n]
+    if left:
+        failures.append(f"a killed rank: temporary files left: {left}")
+    return failures

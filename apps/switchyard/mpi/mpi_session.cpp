@@ -7,7 +7,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <thread>
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include "../cli.hpp"
 
 namespace switchyard::cli {
 
@@ -44,6 +50,17 @@ void MpiSession::abort(int code, const std::string& message) const {
   std::fflush(stderr);
   MPI_Abort(MPI_COMM_WORLD, code);
   std::_Exit(code);
+}
+
+int run_rank(const MpiSession& mpi, const std::function<int()>& part) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(mpi.threads_per_rank()));
+  try {
+    return part();
+  } catch (const ExitWith& e) {
+    mpi.abort(e.code, e.message);
+  } catch (const std::exception& e) {
+    mpi.abort(kInternal, fmt::format("internal error: {}", e.what()));
+  }
 }
 
 }  // namespace switchyard::cli

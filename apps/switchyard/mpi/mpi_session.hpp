@@ -2,6 +2,7 @@
 // MPI for one command (docs/graph.md, "Graph construction over MPI"): built only when CMake
 // finds MPI (SWITCHYARD_HAVE_MPI), active only when the process was started by mpirun.
 
+#include <functional>
 #include <string>
 
 namespace switchyard::cli {
@@ -27,5 +28,10 @@ class MpiSession {
   bool active_ = false;
   int rank_ = 0, size_ = 1;
 };
+
+/// Runs this rank's part of a command under mpirun with its share of the node's threads. Any
+/// failure ends the whole job (MPI_Abort), so that no rank waits forever and rank 0 commits no
+/// output: an ExitWith with its code and message, another exception with kInternal.
+int run_rank(const MpiSession& mpi, const std::function<int()>& part);
 
 }  // namespace switchyard::cli
