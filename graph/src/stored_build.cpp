@@ -24,7 +24,9 @@ std::string_view analysis_code_version() { return SWITCHYARD_ANALYSIS_CODE; }
 
 std::string analyse_stored_pair(const PlaceholderModes& modes, std::size_t i, std::size_t j, const reach::ModeTube& tube,
                                 const reach::PairOptions& options) {
-  const reach::PairAnalysis pa = reach::analyse_pair(modes.sources[i], modes.targets[j], tube, options);
+  reach::PairOptions po = options;
+  po.keep_table = false;  // each pair once: its table would only fill the tube's cache
+  const reach::PairAnalysis pa = reach::analyse_pair(modes.sources[i], modes.targets[j], tube, po);
   return encode_pair_analysis(pa, [&](std::string_view s) { return store_text(s, i, j); });
 }
 
@@ -64,8 +66,6 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
   const auto t1 = clock::now();
 
   // --- the missing pairs, written as they complete ---------------------------------------
-  reach::PairOptions pair_options = options.pair;
-  pair_options.keep_table = false;
   std::vector<std::pair<std::size_t, std::size_t>> missing;
   std::vector<std::atomic<std::size_t>> remaining(n);
   for (const StoreSession::Row& row : rows) {
@@ -76,7 +76,7 @@ StoredBuild build_graph_with_store(const ModeLibrary& library, const BuildOption
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, missing.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t q = r.begin(); q != r.end(); ++q) {
       const auto [i, j] = missing[q];
-      session.put_pair(i, j, analyse_stored_pair(modes, i, j, tubes[i], pair_options));
+      session.put_pair(i, j, analyse_stored_pair(modes, i, j, tubes[i], options.pair));
       if (remaining[i].fetch_sub(1) == 1) tubes[i] = reach::ModeTube{};
     }
     const std::size_t now = done.fetch_add(r.size()) + r.size();

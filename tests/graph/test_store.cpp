@@ -227,15 +227,13 @@ TEST_CASE("a StoreSession whose rows are computed elsewhere gives build_graph's 
     CHECK(session.representative(6) == 1);
     // As a worker does it (graph_mpi.cpp): its own placeholder modes, the rows in reverse order.
     const PlaceholderModes worker = placeholder_modes(lib);
-    reach::PairOptions po = o.pair;
-    po.keep_table = false;
     for (std::size_t r = session.rows().size(); r-- > 0;) {
       const StoreSession::Row& row = session.rows()[r];
       CHECK(row.targets.size() == 6);
       CHECK(session.take_stored_tube(r).empty());
       const reach::ModeTube tube = reach::mode_tube(worker.sources[row.from], o.tube);
       session.put_tube(row.from, encode_mode_tube(tube));
-      for (std::size_t j : row.targets) session.put_pair(row.from, j, analyse_stored_pair(worker, row.from, j, tube, po));
+      for (std::size_t j : row.targets) session.put_pair(row.from, j, analyse_stored_pair(worker, row.from, j, tube, o.pair));
     }
     std::vector<reach::InvarianceResult> assumption1(n);
     for (std::size_t i = 0; i < n; ++i)

@@ -77,10 +77,8 @@ std::string compute_store_row(const sg::PlaceholderModes& modes, const sg::Build
   const std::string_view stored = read_bytes(item, at);
   const reach::ModeTube tube = stored.empty() ? reach::mode_tube(modes.sources[i], options.tube)
                                               : sg::decode_mode_tube(stored, modes.sources[i].name);
-  reach::PairOptions po = options.pair;
-  po.keep_table = false;
   std::vector<std::string> enc(count);
-  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t q) { enc[q] = sg::analyse_stored_pair(modes, i, targets[q], tube, po); });
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t q) { enc[q] = sg::analyse_stored_pair(modes, i, targets[q], tube, options.pair); });
   std::string out;
   append_f64(out, seconds_since(t0));
   append_bytes(out, stored.empty() ? sg::encode_mode_tube(tube) : std::string());

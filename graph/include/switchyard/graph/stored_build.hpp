@@ -22,7 +22,8 @@ namespace switchyard::graph {
 std::string_view analysis_code_version();
 
 /// The pair (i, j) analysed on the placeholder-named modes and encoded as the store keeps it
-/// (store_text). `tube` is mode_tube(modes.sources[i], ...) or its decoded stored form.
+/// (store_text). `tube` is mode_tube(modes.sources[i], ...) or its decoded stored form. The one
+/// analysis of a stored build, in one process or on an MPI rank.
 std::string analyse_stored_pair(const PlaceholderModes& modes, std::size_t i, std::size_t j, const reach::ModeTube& tube,
                                 const reach::PairOptions& options);
 
