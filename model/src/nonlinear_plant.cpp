@@ -2,6 +2,7 @@
 
 #include <switchyard/model/nonlinear_plant.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -39,19 +40,39 @@ void check_nonlinear_sets(const reach::SetpointMode& sets, Eigen::Index n, Eigen
     if (sets.dynamics.disturbance.empty())
       throw PlantError("mode", "expected disturbance pieces for the additive disturbance dynamics.B");
   }
-  for (Eigen::Index j = 0; j < m; ++j)
-    if (!std::isfinite(sets.references.lower()(j)) || !std::isfinite(sets.references.upper()(j)))
-      throw PlantError("mode", fmt::format("expected a bounded R_i (the remainder is bounded over all of it), but reference {} is "
-                                           "unbounded",
-                                           j));
   if (sets.tracked.empty()) throw PlantError("tracked", "expected at least one tracked coordinate");
   for (auto c : sets.tracked)
     if (c < 0 || c >= n) throw PlantError("tracked", fmt::format("expected tracked coordinates in [0, {}), found {}", n, c));
 }
 
+double reference_origin(const reach::SetpointMode& sets, Eigen::Index j) {
+  const double lo = sets.references.lower()(j), hi = sets.references.upper()(j);
+  return std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi) : std::clamp(0.0, lo, hi);
+}
+
+bool check_references(const reach::SetpointMode& sets, const IntervalMatrix& sensitivity) {
+  Eigen::Index ra = -1, rj = -1;  // the first entry not exactly 0
+  for (Eigen::Index a = 0; a < sensitivity.rows() && ra < 0; ++a)
+    for (Eigen::Index j = 0; j < sensitivity.cols(); ++j)
+      if (!exact_zero(sensitivity(a, j))) {
+        ra = a, rj = j;
+        break;
+      }
+  if (ra < 0) return true;
+  for (Eigen::Index j = 0; j < sets.reference_dim(); ++j)
+    if (!std::isfinite(sets.references.lower()(j)) || !std::isfinite(sets.references.upper()(j)))
+      throw PlantError("mode", fmt::format(
+                                   "expected a bounded R_i, or a closed loop translation-invariant in r (the remainder must be "
+                                   "bounded over all of R_i), but reference {} is unbounded and d/dr_{} of the row of {} is enclosed "
+                                   "in [{:.4g}, {:.4g}], not exactly 0, over all states and R_i",
+                                   j, rj, state_label(sets, sets.tracked[static_cast<std::size_t>(ra)]), sensitivity(ra, rj).lower(),
+                                   sensitivity(ra, rj).upper()));
+  return false;
+}
+
 NonlinearRegulator finish_nonlinear(const reach::SetpointMode& sets, const Eigen::MatrixXd& jacobian,
                                     const std::function<IntervalVector(const IntervalVector&)>& g_all,
-                                    const FixedPointOptions& options) {
+                                    const FixedPointOptions& options, bool translation_invariant) {
   const auto& T = sets.tracked;
   const auto k = static_cast<Eigen::Index>(T.size());
   Eigen::MatrixXd A(k, k);
@@ -102,14 +123,25 @@ NonlinearRegulator finish_nonlinear(const reach::SetpointMode& sets, const Eigen
                                               state_label(sets, T[static_cast<std::size_t>(rows[static_cast<std::size_t>(c)])])));
     return w;
   };
-  NonlinearRegulator out{base, jacobian, hp, bound_remainder(base, rows, g, options), {}};
+  const auto fixed_point = [&] {
+    try {
+      return bound_remainder(base, rows, g, options);
+    } catch (const std::invalid_argument& e) {  // e.g. an error that depends on an unbounded reference
+      throw PlantError("mode", e.what());
+    }
+  };
+  NonlinearRegulator out{base, jacobian, hp, fixed_point(), translation_invariant, {}};
   if (!out.remainder.proven) throw PlantError("plant", out.remainder.report);
   out.mode = out.remainder.mode;
   std::string rn;
   for (auto a : rows) rn += (rn.empty() ? "" : ", ") + state_label(sets, T[static_cast<std::size_t>(a)]);
   out.report = fmt::format("closed-loop Jacobian over the tracked coordinates at x*(r0): Hurwitz proven (spectral abscissa about {:.4g})\n"
-                           "remainder rows: [{}]\n{}\n",
-                           hp.abscissa_estimate, rn, out.remainder.report);
+                           "{}remainder rows: [{}]\n{}\n",
+                           hp.abscissa_estimate,
+                           translation_invariant ? "closed loop translation-invariant in r (d/dr of the tracked rows exactly 0 over all "
+                                                   "states and R_i): the remainder is enclosed at r0 for all of R_i\n"
+                                                 : "",
+                           rn, out.remainder.report);
   return out;
 }
 

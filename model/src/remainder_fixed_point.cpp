@@ -1,8 +1,9 @@
-// The remainder fixed point (remainder_fixed_point.hpp). Generalises the helicopter example's
-// iteration: any mode, any remainder function, reach's own tube as the verification.
+// The remainder fixed point (remainder_fixed_point.hpp): any mode, any remainder function, the
+// verification by reach's own tube or by the base tube with the remainder's part superposed.
 
 #include <switchyard/model/remainder_fixed_point.hpp>
 
+#include <switchyard/model/added_disturbance.hpp>
 #include <switchyard/model/error_hull.hpp>
 
 #include <algorithm>
@@ -69,14 +70,18 @@ double max_abs(const IntervalVector& x) {
   return r;
 }
 
-// Per piece [ends[q-1], ends[q]), the hull of the error hulls of every segment touching it.
+// Per piece [ends[q-1], ends[q]), the hull of the error hulls of every segment touching it;
+// with `pads`, segment s is widened by ±pads[s] (the added disturbance's part, superposed).
 std::vector<std::optional<IntervalVector>> piece_hulls(const reach::SetpointMode& mode, const reach::ModeTube& tube,
-                                                       const std::vector<double>& ends) {
+                                                       const std::vector<double>& ends,
+                                                       const std::vector<Eigen::VectorXd>* pads = nullptr) {
   std::vector<std::optional<IntervalVector>> out(ends.size());
   for (std::size_t s = 0; s + 1 < tube.size(); ++s) {
     const double t0 = tube.times[s];
     const double t1 = tube.times[s + 1];
-    const IntervalVector h = error_hull(mode, tube, s);
+    IntervalVector h = error_hull(mode, tube, s);
+    if (pads)
+      for (Eigen::Index i = 0; i < h.size(); ++i) h(i) = h(i) + Interval(-(*pads)[s](i), (*pads)[s](i));
     double start = 0.0;
     for (std::size_t q = 0; q < ends.size(); ++q) {
       if (t0 <= ends[q] && t1 >= start) out[q] = out[q] ? hull_of(*out[q], h) : h;
@@ -128,6 +133,25 @@ void check_inputs(const reach::SetpointMode& base, const std::vector<Eigen::Inde
     throw std::invalid_argument(fmt::format("bound_remainder: expected an inflation > 0, found {}", o.inflation));
   if (o.max_iterations < 1) throw std::invalid_argument("bound_remainder: expected max_iterations >= 1");
   if (!(o.divergence_limit > 0.0)) throw std::invalid_argument("bound_remainder: expected divergence_limit > 0");
+  if (o.inter_sample_substeps < 1) throw std::invalid_argument("bound_remainder: expected inter_sample_substeps >= 1");
+}
+
+// Unit columns on `rows` (positions in tracked): how the remainder enters ė.
+Eigen::MatrixXd unit_columns(Eigen::Index k, const std::vector<Eigen::Index>& rows) {
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t c = 0; c < rows.size(); ++c) G(rows[c], static_cast<Eigen::Index>(c)) = 1.0;
+  return G;
+}
+
+// Per piece, the largest |g| of each row, rounded up.
+std::vector<Eigen::VectorXd> magnitudes(const std::vector<IntervalVector>& w) {
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& x : w) {
+    Eigen::VectorXd a(x.size());
+    for (Eigen::Index c = 0; c < x.size(); ++c) a(c) = round_up(std::max(std::abs(x(c).lower()), std::abs(x(c).upper())));
+    out.push_back(std::move(a));
+  }
+  return out;
 }
 
 }  // namespace
@@ -181,8 +205,14 @@ RemainderBound bound_remainder(const reach::SetpointMode& base, const std::vecto
   reach::TubeOptions topt = options.tube;
   topt.stop_when_converged = false;
 
-  auto hulls = piece_hulls(base, reach::mode_tube(base, topt), ends);
+  const reach::ModeTube base_tube = reach::mode_tube(base, topt);
+  auto hulls = piece_hulls(base, base_tube, ends);
   fill_unvisited(hulls);
+  const bool superposed = options.verification == FixedPointOptions::Verification::Superposed;
+  std::optional<AddedDisturbance> added;
+  if (superposed)
+    added.emplace(base_tube, base.dynamics.A, unit_columns(static_cast<Eigen::Index>(base.tracked.size()), rows),
+                  options.inter_sample_substeps);
   std::vector<IntervalVector> omega(P);
   for (std::size_t q = 0; q < P; ++q) omega[q] = inflate(*hulls[q], options.inflation);
 
@@ -213,9 +243,16 @@ RemainderBound bound_remainder(const reach::SetpointMode& base, const std::vecto
       break;
     }
     out.mode = with_extra_disturbance(base, rows, ends, out.remainders);
-    const reach::ModeTube tube = reach::mode_tube(out.mode, topt);
-    out.verified_until = tube.times.empty() ? 0.0 : tube.times.back();
-    auto next = piece_hulls(out.mode, tube, ends);
+    std::vector<std::optional<IntervalVector>> next;
+    if (superposed) {
+      const std::vector<Eigen::VectorXd> pads = added->segment_radii(ends, magnitudes(out.remainders));
+      out.verified_until = base_tube.times.back();
+      next = piece_hulls(base, base_tube, ends, &pads);
+    } else {
+      const reach::ModeTube tube = reach::mode_tube(out.mode, topt);
+      out.verified_until = tube.times.empty() ? 0.0 : tube.times.back();
+      next = piece_hulls(out.mode, tube, ends);
+    }
     // The worst violation: piece, coordinate and by how much the hull left its region.
     bool inside = true;
     double worst = -kInf, biggest = 0;

@@ -2,12 +2,12 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <boost/numeric/odeint.hpp>
 
 #include <switchyard/helicopter/controller.hpp>
 #include <switchyard/helicopter/plant.hpp>
-#include <switchyard/helicopter/remainder.hpp>
 
 using namespace switchyard;
 using namespace switchyard::helicopter;
@@ -62,47 +62,18 @@ TEST_CASE("controller: the placed poles are the eigenvalues of the linearisation
   }
 }
 
-TEST_CASE("remainder: the enclosure contains f(e) - A e at sampled points of the box, and is small near 0") {
-  const Controller c = make_controller(ModeKind::Hover);
-  const auto A = linearisation(c);
-  const std::vector<Eigen::Index> tr{0, 1, 2, 3, 4, 5, 6, 7};
-  IntervalVector om(8);
-  const double r[8] = {3, 3, 3, 3, 0.4, 0.5, 12, 0.2};
-  for (Eigen::Index i = 0; i < 8; ++i) om(i) = Interval(-r[i], 0.7 * r[i]);
-  const IntervalVector g = remainder_bound(c, tr, om);
-  std::mt19937 rng(3);
-  for (int k = 0; k < 2000; ++k) {
-    State<double> e;
-    for (std::size_t i = 0; i < 8; ++i) {
-      std::uniform_real_distribution<double> u(om(static_cast<Eigen::Index>(i)).lower(), om(static_cast<Eigen::Index>(i)).upper());
-      e[i] = (k % 7 == 0) ? ((k / 7) % 2 ? om(static_cast<Eigen::Index>(i)).lower() : om(static_cast<Eigen::Index>(i)).upper()) : u(rng);
-    }
-    const State<double> f = c.error_dynamics(e);
-    for (Eigen::Index i = 0; i < 8; ++i) {
-      double lin = 0;
-      for (Eigen::Index j = 0; j < 8; ++j) lin += A(i, j) * e[static_cast<std::size_t>(j)];
-      const double gi = f[static_cast<std::size_t>(i)] - lin;
-      CHECK(gi >= g(i).lower() - 1e-9);
-      CHECK(gi <= g(i).upper() + 1e-9);
-    }
-  }
-  // Linear rows have no remainder at all; the nonlinear rows shrink quadratically.
-  for (Eigen::Index i : {PX, PZ, THETA, THRUST, TILT}) CHECK((g(i).lower() == 0.0 && g(i).upper() == 0.0));
-  IntervalVector small = om / Interval(10.0);
-  const IntervalVector gs = remainder_bound(c, tr, small);
-  for (Eigen::Index i : {VX, VZ, OMEGA}) {
-    const double big = std::max(-g(i).lower(), g(i).upper());
-    const double sm = std::max(-gs(i).lower(), gs(i).upper());
-    CHECK(big > 0);
-    CHECK(sm < big / 50);  // second order: about 1/100
-  }
-}
-
 TEST_CASE("controller: the nonlinear closed loop of hover settles from the edge of S_1 (Boost.Odeint)") {
   const Controller c = make_controller(ModeKind::Hover);
-  using V = std::array<double, 8>;
+  // A vector state: with std::array, GCC 12 warns (a false positive) about odeint's internal
+  // temporaries once the closed loop is inlined.
+  using V = std::vector<double>;
   V x{-2.0 - 2.8, 2.8, 1.0 + 2.8, 2.8, 0.14, 0.0, c.params.hover_thrust() + 0.1, 0.1};
-  auto rhs = [&](const V& s, V& ds, double) { ds = c.closed_loop(s, {-2.0, 1.0}); };
+  auto rhs = [&](const V& s, V& ds, double) {
+    State<double> y;
+    std::copy(s.begin(), s.end(), y.begin());
+    const State<double> d = c.closed_loop(y, {-2.0, 1.0});
+    ds.assign(d.begin(), d.end());
+  };
   double worst_theta = 0;
   boost::numeric::odeint::integrate_const(boost::numeric::odeint::runge_kutta4<V>(), rhs, x, 0.0, 80.0, 0.002,
                                           [&](const V& s, double) { worst_theta = std::max(worst_theta, std::abs(s[THETA])); });

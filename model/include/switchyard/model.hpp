@@ -1,6 +1,7 @@
 #pragma once
 // switchyard::model: from a plant and its controller to a SetpointMode (docs/modelling.md).
 
+#include <switchyard/model/added_disturbance.hpp>
 #include <switchyard/model/dual.hpp>
 #include <switchyard/model/error_hull.hpp>
 #include <switchyard/model/linear_plant.hpp>

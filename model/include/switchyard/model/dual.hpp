@@ -12,6 +12,7 @@
 // rounded: we widen each bound by a few ulps, see widen()).
 
 #include <array>
+#include <cfenv>
 #include <cmath>
 #include <limits>
 
@@ -32,12 +33,19 @@ inline Interval widen(const Interval& x, int ulps = 4) {
 
 inline double sin(double x) { return std::sin(x); }
 inline double cos(double x) { return std::cos(x); }
+/// A point interval [c, c] takes the C library's value at c, widened by the same 4 ulps: Boost's
+/// argument reduction subtracts a multiple of an interval 2π even for c = 0, so sin([0, 0])
+/// would come out about ±1e-15 wide (an equilibrium residual that is exactly 0 would not be).
+/// Only in the default rounding mode, in which the C library's sin and cos are within 1 ulp.
+inline bool point_in_nearest_mode(const Interval& x) {
+  return x.lower() == x.upper() && std::isfinite(x.lower()) && std::fegetround() == FE_TONEAREST;
+}
 inline Interval sin(const Interval& x) {
-  const Interval s = widen(boost::numeric::sin(x));
+  const Interval s = point_in_nearest_mode(x) ? widen(Interval(std::sin(x.lower()))) : widen(boost::numeric::sin(x));
   return Interval(std::max(s.lower(), -1.0), std::min(s.upper(), 1.0));
 }
 inline Interval cos(const Interval& x) {
-  const Interval c = widen(boost::numeric::cos(x));
+  const Interval c = point_in_nearest_mode(x) ? widen(Interval(std::cos(x.lower()))) : widen(boost::numeric::cos(x));
   return Interval(std::max(c.lower(), -1.0), std::min(c.upper(), 1.0));
 }
 

@@ -11,6 +11,14 @@
 // the disturbed linear system, hence in the tube, hence strictly inside Ω_q, so by continuity it
 // never leaves. The bound is proven on [0, verified_until] (the tube's last sample): an analysis
 // must not use the mode beyond that time (the verification tube runs to the library's horizon).
+//
+// The "tube with that remainder" may be any sound enclosure of the disturbed linear system; two
+// are offered (FixedPointOptions::verification). Reach: reach::mode_tube of the mode with the
+// pieces. Superposed: by linearity e(t) = e_base(t) + V(t), e_base in the tube of `base` (the
+// mode's own disturbance included, computed once) and V(t) = ∫ e^{A(t−s)} G v(s) ds bounded
+// entrywise without wrapping (added_disturbance.hpp), so each segment's hull is base's error hull
+// widened by ±|V|. Either way the mode returned carries the pieces as a disturbance, and the
+// analysis's own tube of it is sound by itself.
 
 #include <functional>
 #include <string>
@@ -41,6 +49,22 @@ struct FixedPointOptions {
   reach::TubeOptions tube;
   /// An error bound above this in absolute value stops the iteration as diverged.
   double divergence_limit = 1e6;
+  /// How each iteration encloses the errors under the remainder (both sound; see below):
+  /// Reach: reach::mode_tube of the mode with the remainder pieces, the tube the analysis uses.
+  /// Superposed: the tube of `base` (its own disturbance included) is computed once, and the
+  /// remainder's part of the error is added as the entrywise bound of added_disturbance.hpp:
+  /// per step the integral of |e^{As}| times the largest |g| the step can meet, summed over the
+  /// steps with the base tube's |Φ(jδ)|, never re-mapped (no wrapping). It treats every
+  /// remainder interval as symmetric about 0 (its largest |g|), which reach's tube does not, but
+  /// it avoids reach's per-step allowance for a time-varying disturbance (about 2 sup|Φ(τ) − I| δ |g|),
+  /// which for a stiff loop (|A| δ near 1 and above) is of the size of the step's integral
+  /// itself. Precondition: none beyond base's (superposition holds for every linear A).
+  enum class Verification { Reach, Superposed };
+  Verification verification = Verification::Reach;
+  /// Superposed only: sub-steps per tube step for the inter-sample bound
+  /// sup_{τ≤δ} |e^{Aτ} − I| ≤ |A| Σ_j σ |e^{A jσ}| e^{|A|σ}, σ = δ / inter_sample_substeps
+  /// (1: the coarse e^{|A|δ} − I bound, which is several times the true sup for a stiff loop).
+  int inter_sample_substeps = 16;
 };
 
 struct RemainderBound {

@@ -11,8 +11,8 @@
 // (the position loop of hover, the velocity loop of cruise/ascend/descend) and fast inner
 // poles (pitch attitude, rotor tilt, thrust). The control law is linear in the state,
 //   u = [Ṫ_M, ȧ_M] = -K (x - x*(r)),
-// so every nonlinearity of the closed loop is the plant's own (v̇_x, v̇_z, θ̈ rows); the reach
-// analysis bounds it (remainder.hpp). The design is in docs/helicopter.md.
+// so every nonlinearity of the closed loop is the plant's own (v̇_x, v̇_z, θ̈ rows); the model
+// API bounds it (modes.hpp, model::nonlinear_regulator_mode). The design is in docs/helicopter.md.
 
 #include <array>
 #include <complex>
@@ -71,18 +71,33 @@ struct Controller {
   /// The equilibrium x*(r) (positions 0 for the velocity modes, where they are free).
   Eigen::Matrix<double, kStateDim, 1> equilibrium(const std::array<double, 2>& r) const;
 
-  /// ẋ of the closed loop for the constant reference r.
-  template <class S>
-  State<S> closed_loop(const State<S>& x, const std::array<double, 2>& r) const {
-    const Eigen::Matrix<double, kStateDim, 1> xs = equilibrium(r);
+  /// The control law u = [u_T, u_a] = −K (x − x*(r)), for any scalar type of the state and of
+  /// the reference (the model API differentiates it in both). Coordinates with no gain (the
+  /// free positions of the velocity modes) do not enter at all.
+  template <class S, class R>
+  std::array<S, 2> input(const State<S>& x, const std::array<R, 2>& r) const {
+    const Eigen::Matrix<double, kStateDim, 1> off = equilibrium({0.0, 0.0});
+    const Eigen::Index ref0 = tracks_position(kind) ? PX : VX, ref1 = tracks_position(kind) ? PZ : VZ;
     S u_T(0.0);
     S u_a(0.0);
     for (Eigen::Index j = 0; j < kStateDim; ++j) {
+      if (K(0, j) == 0.0 && K(1, j) == 0.0) continue;
       const std::size_t sj = static_cast<std::size_t>(j);
-      if (K(0, j) != 0.0) u_T = u_T - K(0, j) * (x[sj] - xs(j));
-      if (K(1, j) != 0.0) u_a = u_a - K(1, j) * (x[sj] - xs(j));
+      S xs = S(off(j));  // x*(r)_j = off_j (+ r_l on the coordinate the reference sets)
+      if (j == ref0) xs = xs + r[0];
+      if (j == ref1) xs = xs + r[1];
+      const S d = x[sj] - xs;
+      if (K(0, j) != 0.0) u_T = u_T - K(0, j) * d;
+      if (K(1, j) != 0.0) u_a = u_a - K(1, j) * d;
     }
-    return plant(x, u_T, u_a, params);
+    return {u_T, u_a};
+  }
+
+  /// ẋ of the closed loop for the constant reference r.
+  template <class S>
+  State<S> closed_loop(const State<S>& x, const std::array<double, 2>& r) const {
+    const std::array<S, 2> u = input(x, r);
+    return plant(x, u[0], u[1], params);
   }
 
   /// The same in error coordinates e = x - x*(r), evaluated at r = 0. On the tracked

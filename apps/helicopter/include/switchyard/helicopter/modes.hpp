@@ -1,8 +1,9 @@
 #pragma once
 // The four control modes of Example 1 / Example 2 as reach::SetpointMode objects, with the
 // paper's sets (PAPER-NOTES.md) and a sound disturbance bound for what the linearisation
-// neglects, found as a fixed point of "remainder over the tube's regions" and "tube with
-// that remainder" (docs/helicopter.md, "The remainder bound").
+// neglects: each mode is model::nonlinear_regulator_mode of the plant (2.3)-(2.4) under the
+// mode's linear law (Controller::input), the remainder fixed point the model API's
+// (docs/helicopter.md, "The remainder bound").
 
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include <switchyard/helicopter/controller.hpp>
 #include <switchyard/model/error_hull.hpp>
+#include <switchyard/model/remainder_fixed_point.hpp>
 #include <switchyard/reach/mode_tube.hpp>
 #include <switchyard/reach/setpoint_mode.hpp>
 #include <switchyard/sets/interval.hpp>
@@ -48,6 +50,11 @@ struct RemainderOptions {
   }
 
   static std::vector<double> default_piece_ends();
+
+  /// The model API's options: these, with the Superposed verification (the base tube plus the
+  /// remainder's part bounded without wrapping, 16 inter-sample sub-steps) that the stiff inner
+  /// loop needs (reach's tube of the mode with the pieces is 0.16-0.21 % looser here).
+  model::FixedPointOptions fixed_point() const;
 };
 
 /// One mode with the evidence for its disturbance bound.
@@ -62,6 +69,9 @@ struct HelicopterMode {
   std::vector<IntervalVector> regions;       ///< Ω_k over the tracked coordinates (errors)
   std::vector<IntervalVector> remainders;    ///< g(Ω_k) over remainder_rows
   bool fixed_point = false;  ///< the final tube lies strictly inside every Ω_k it visits
+  /// The model API proved the closed loop translation-invariant in r (∂_r F_T exactly 0): the
+  /// remainder does not depend on the reference, which is what admits hover's R_1 = R².
+  bool translation_invariant = false;
   int iterations = 0;
   double verified_until = 0;  ///< the tube's last time: the bound is proven on [0, verified_until]
   reach::ModeTube tube;       ///< the tube computed with the final pieces
@@ -71,9 +81,9 @@ struct HelicopterMode {
 /// The SetpointMode of one mode with the paper's sets and no disturbance yet.
 reach::SetpointMode paper_mode_without_remainder(ModeKind kind, const Controller& c, const PaperSets& sets = {});
 
-/// Builds the mode and its remainder bound. Never throws for a failed fixed point: it returns
-/// fixed_point = false with the reason in report (the mode then carries the last pieces tried,
-/// which are NOT a proven bound).
+/// Builds the mode and its remainder bound through model::nonlinear_regulator_mode. Never throws
+/// for a failed fixed point: it returns fixed_point = false with the reason in report (the mode
+/// then has no remainder pieces: it is NOT a sound model of the plant).
 HelicopterMode build_mode(ModeKind kind, const Design& design = {}, const RemainderOptions& options = {},
                           const PaperSets& sets = {}, const Parameters& params = {});
 
