@@ -126,6 +126,8 @@ NonlinearRegulator finish_nonlinear(const reach::SetpointMode& sets, const Eigen
   const auto fixed_point = [&] {
     try {
       return bound_remainder(base, rows, g, options);
+    } catch (const PlantError&) {
+      throw;  // from the remainder function: it names its field
     } catch (const std::invalid_argument& e) {  // e.g. an error that depends on an unbounded reference
       throw PlantError("mode", e.what());
     }
