@@ -328,8 +328,9 @@ Finding search_rij(PairSearch& ps, const PairOptions& options) {
     Finding f = proven_product(ps, hlo, hhi, bs);
     f.reason = fmt::format(
         "R^ij = {} x {} (up to the approximation): this product is proven consistent (exact box test at t* = {:.4g} "
-        "s), contains every consistent pair of a {}-point grid, and each face was pushed out until it failed",
-        box_str(hlo.head(ps.mi), hhi.head(ps.mi)), box_str(hlo.tail(ps.mj), hhi.tail(ps.mj)), f.entry_upper, grid.total);
+        "s), contains every consistent pair of a {}-point grid, and {}",
+        box_str(hlo.head(ps.mi), hhi.head(ps.mi)), box_str(hlo.tail(ps.mj), hhi.tail(ps.mj)), f.entry_upper, grid.total,
+        detail::describe_faces(detail::face_witnesses(ps, hlo, hhi)));
     return f;
   }
   Finding f = not_product_search(ps, good, grid.total);

@@ -1,4 +1,4 @@
-// Searching R^ij: grid, seed, growing a proven box. docs/reach.md, "R^ij".
+// Searching R^ij: the grid and the seed (the growth of a proven box: box_growth.cpp). docs/reach.md, "R^ij".
 #include "rij_search.hpp"
 
 #include <algorithm>
@@ -12,11 +12,6 @@
 #include "point_scan.hpp"
 
 namespace switchyard::reach::detail {
-namespace {
-// Faces are pushed to a relative kFaceTolerance of the farthest position proven.
-constexpr double kFaceTolerance = 1e-9;
-}  // namespace
-
 bool box_proven(PairSearch& ps, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
   RoundUpward up;
   const BoxScan bs = ps.scan(lo, hi);
@@ -133,71 +128,6 @@ std::optional<Eigen::VectorXd> equilibrium_seed(const PairSearch& ps) {
   Eigen::VectorXd seed(ps.dims);
   seed << ri, rj_mid;
   return seed;
-}
-
-namespace {
-
-// Pushes one face (coordinate l, upper side or lower) of the proven box [lo, hi] outward: to
-// face_limit's proposal when scan_box proves it, else to a slightly shorter position, else by
-// bisection between the last proven position and the proposal. Returns whether the face is
-// settled (see grow_box).
-bool push_face(PairSearch& ps, Eigen::VectorXd& lo, Eigen::VectorXd& hi, Eigen::Index l, bool upper) {
-  double& v = upper ? hi(l) : lo(l);
-  const double limit = upper ? ps.full_hi(l) : ps.full_lo(l);
-  if (v == limit) return false;  // (visited again in round 2, where it stays put)
-  const double keep = v;
-  const double proposal = face_limit(ps.T, ps.box(lo, hi), l, upper, ps.horizon, ps.proven_entry, ps.x_progress);
-  double far = upper ? std::min(limit, proposal) : std::max(limit, proposal);
-  if (!(upper ? far > keep : far < keep)) return !std::isnan(far);  // no room (or NaN: tried again in round 2)
-  // Room below the bisection's tolerance: the face is where it can be pushed to (the tries
-  // below would fail at the threshold and the bisection would not start).
-  if (std::isfinite(far) && std::abs(far - keep) <= kFaceTolerance * std::max(1.0, std::abs(keep))) return true;
-  bool substituted = false;
-  if (std::isinf(far)) {
-    v = far;
-    if (box_proven(ps, lo, hi)) return false;
-    // (far is infinite only when the limit is) an unbounded proposal that does not verify:
-    // search a finite one below
-    far = keep + (upper ? 1.0 : -1.0) * 4.0 * ps.unbounded_cap;
-    substituted = true;
-  }
-  // Not the proposal itself: rows of open sets are strict, and at the threshold they fail.
-  for (double f : {1.0 - 1e-12, 1.0 - 1e-9, 1.0 - 1e-6}) {
-    v = keep + (far - keep) * f;
-    if (box_proven(ps, lo, hi)) return !substituted && std::abs(far - v) <= kFaceTolerance * std::max(1.0, std::abs(v));
-  }
-  // Bisection to a relative kFaceTolerance of the face position between keep (proven) and far
-  // (whose fractions above failed, and so does every position beyond them).
-  double good_v = keep, bad_v = far;
-  auto converged = [&] { return std::abs(bad_v - good_v) <= kFaceTolerance * std::max(1.0, std::abs(good_v)); };
-  for (int it = 0; it < 40 && !converged(); ++it) {
-    const double mid = 0.5 * (good_v + bad_v);
-    v = mid;
-    if (box_proven(ps, lo, hi)) good_v = mid; else bad_v = mid;
-  }
-  v = good_v;
-  return converged();
-}
-
-}  // namespace
-
-// The rows are monotone in each face, so face_limit proposes the farthest position in one pass
-// over the table. A face is settled once it provably has no room beyond the tolerance: a second
-// round, after the other faces grew, cannot move it, because a larger box's faces can only move
-// less (its points include the smaller box's, so each row's maximum over it is no smaller).
-// Settled are faces with no room, faces accepted within the tolerance of face_limit's proposal
-// (the farthest position up to its rounding), and faces whose bisection converged (its bad end
-// fails for the larger boxes too). The second round visits only the others (an unbounded
-// proposal replaced by a finite one, a proposal accepted at a fraction farther from it, a
-// bisection stopped by its iteration cap, NaN).
-void grow_box(PairSearch& ps, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
-  std::vector<char> settled(static_cast<std::size_t>(2 * ps.dims), 0);
-  for (int round = 0; round < 2; ++round)
-    for (Eigen::Index l = 0; l < ps.dims; ++l)
-      for (int side = 0; side < 2; ++side) {
-        char& done = settled[static_cast<std::size_t>(2 * l + side)];
-        if (!done) done = push_face(ps, lo, hi, l, side == 1) ? 1 : 0;
-      }
 }
 
 }  // namespace switchyard::reach::detail

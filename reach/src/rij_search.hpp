@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -60,8 +61,24 @@ std::vector<Eigen::VectorXd> consistent_grid_points(const PairSearch& ps, const 
 /// S_j has no bounded coordinate the mode tracks.
 std::optional<Eigen::VectorXd> equilibrium_seed(const PairSearch& ps);
 
-/// Grows each face of the proven box [lo, hi] outward (towards R_i × R_j, or to infinity when
-/// the capped grid touched an unbounded side), keeping the box proven consistent.
+/// Grows the proven box [lo, hi] outward (towards R_i × R_j, to infinity on an unbounded side),
+/// keeping it proven consistent, by rules that treat every face alike: the box found does not
+/// depend on the order of the reference coordinates (box_growth.cpp).
 void grow_box(PairSearch& ps, Eigen::VectorXd& lo, Eigen::VectorXd& hi);
+
+/// What bounds the faces of a proven box from outside: per face not on a side of R_i × R_j, a
+/// reference pair beyond it (the face moved out by some distance, the other coordinates inside
+/// the box, so every larger box contains it) proven NotConsistent by the per-point decision.
+struct FaceWitnesses {
+  int faces = 0;            ///< faces not on a side of R_i × R_j (nor at infinity)
+  int witnessed = 0;        ///< of those, faces with a witness found beyond them
+  bool all_adjacent = true; ///< every witness within 1e-6 of its coordinate's width (or position)
+  double widest_gap = 0.0;  ///< the largest witness distance over its coordinate's capped width
+  /// Maximal (up to 1e-6 of each width): no face of a box containing it can move beyond.
+  bool maximal() const { return witnessed == faces && all_adjacent; }
+};
+FaceWitnesses face_witnesses(PairSearch& ps, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
+/// The words for a reason text: "maximal: ..." only when proven so, else "the largest found".
+std::string describe_faces(const FaceWitnesses& w);
 
 }  // namespace switchyard::reach::detail

@@ -69,7 +69,24 @@ SweepResult sweep(const SetpointMode& from, const SetpointMode& to, const ModeTu
   res.from_mode = from.name;
   res.to_mode = to.name;
   res.total = 1;
-  for (std::size_t l = 0; l < dims; ++l) {
+  if (!opt.axes.empty()) {
+    if (opt.axes.size() != dims)
+      throw std::invalid_argument(fmt::format("sweep: axes must have {} entries, got {}", dims, opt.axes.size()));
+    for (std::size_t l = 0; l < dims; ++l) {
+      const auto L = static_cast<Eigen::Index>(l);
+      const Box& R = L < mi ? from.references : to.references;
+      const Eigen::Index k = L < mi ? L : L - mi;
+      if (opt.axes[l].empty()) throw std::invalid_argument(fmt::format("sweep: axis {} has no values", l));
+      for (double v : opt.axes[l]) {
+        const bool open = R.boundary() == Boundary::Open;
+        const bool in = open ? (v > R.lower()(k) && v < R.upper()(k)) : (v >= R.lower()(k) && v <= R.upper()(k));
+        if (!in) throw std::invalid_argument(fmt::format("sweep: axis {} value {} is outside the reference set", l, v));
+      }
+      res.total *= opt.axes[l].size();
+    }
+    res.axes = opt.axes;
+  }
+  for (std::size_t l = 0; l < dims && opt.axes.empty(); ++l) {
     const int n = opt.points.size() == 1 ? opt.points[0] : opt.points[l];
     if (n < 1) throw std::invalid_argument("sweep: every axis needs at least one point");
     const auto L = static_cast<Eigen::Index>(l);

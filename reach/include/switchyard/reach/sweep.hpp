@@ -27,6 +27,9 @@ struct SweepOptions {
   std::optional<Box> from_box;
   std::optional<Box> to_box;
   double unbounded_cap = 100.0;
+  /// Explicit grid values per axis (from axes, then to axes; each non-empty, inside its
+  /// reference set): when given, they replace `points` and the boxes.
+  std::vector<std::vector<double>> axes;
   double horizon = std::numeric_limits<double>::infinity();
   /// Look for NotConsistent proofs (equilibrium witness) where the tube did not decide.
   bool witnesses = true;
