@@ -255,26 +255,11 @@ FaceWitnesses face_witnesses(PairSearch& ps, const Eigen::VectorXd& lo, const Ei
       return decide(ps.from, ps.to, ps.tube, ps.T, p.head(ps.mi), p.tail(ps.mj), ps.horizon, ask).verdict ==
              Consistency::NotConsistent;
     };
-    // The nearest witness found on the line out of the face: just beyond it, else the far end,
-    // then geometric bisection towards the face (the witnesses along the line need not be an
-    // interval: the one reported is proven, the nearest is not claimed).
-    double near = std::max(1e-6 * std::max(width, std::abs(v)), 1e-12);
-    near = std::min(near, room);
-    double found = std::numeric_limits<double>::quiet_NaN();
-    if (refuted(near)) {
-      found = near;
-    } else if (room > near && refuted(room)) {
-      double good = room, bad = near;  // good refuted, bad not
-      for (int it = 0; it < 8 && good > 1.01 * bad; ++it) {
-        const double mid = std::sqrt(good * bad);
-        if (refuted(mid)) good = mid; else bad = mid;
-      }
-      found = good;
-    }
-    if (std::isnan(found)) continue;
-    ++w.witnessed;
-    if (found > near) w.all_adjacent = false;
-    w.widest_gap = std::max(w.widest_gap, width > 0 ? found / width : found);
+    // One decision per face, just beyond it (each decision scans the tube; more distances per
+    // face cost a fifth of a synthetic graph build).
+    const double near = std::min(std::max(1e-6 * std::max(width, std::abs(v)), 1e-12), room);
+    const double found = refuted(near) ? near : std::numeric_limits<double>::quiet_NaN();
+    if (!std::isnan(found)) ++w.witnessed;
   }
   return w;
 }
@@ -284,8 +269,7 @@ std::string describe_faces(const FaceWitnesses& w) {
   if (w.maximal()) return "maximal: a NotConsistent witness just beyond each face";
   const std::string found = "its faces are the largest found (grown in common steps, then face by face)";
   if (w.witnessed == 0) return found + ", not proven maximal";
-  return fmt::format("{}; NotConsistent witnesses beyond {} of its {} inner faces, at most {:.3g} of the width out", found,
-                     w.witnessed, w.faces, w.widest_gap);
+  return fmt::format("{}; a NotConsistent witness just beyond {} of its {} inner faces", found, w.witnessed, w.faces);
 }
 
 }  // namespace switchyard::reach::detail

@@ -66,16 +66,15 @@ std::optional<Eigen::VectorXd> equilibrium_seed(const PairSearch& ps);
 /// depend on the order of the reference coordinates (box_growth.cpp).
 void grow_box(PairSearch& ps, Eigen::VectorXd& lo, Eigen::VectorXd& hi);
 
-/// What bounds the faces of a proven box from outside: per face not on a side of R_i × R_j, a
-/// reference pair beyond it (the face moved out by some distance, the other coordinates inside
-/// the box, so every larger box contains it) proven NotConsistent by the per-point decision.
+/// What bounds the faces of a proven box from outside: per face not on a side of R_i × R_j,
+/// whether the reference pair just beyond it (the face moved out by 1e-6 of its coordinate's
+/// capped width, or of its position when larger; the other coordinates at the box's centre, so
+/// that every larger box contains it) is proven NotConsistent by the per-point decision.
 struct FaceWitnesses {
-  int faces = 0;            ///< faces not on a side of R_i × R_j (nor at infinity)
-  int witnessed = 0;        ///< of those, faces with a witness found beyond them
-  bool all_adjacent = true; ///< every witness within 1e-6 of its coordinate's width (or position)
-  double widest_gap = 0.0;  ///< the largest witness distance over its coordinate's capped width
-  /// Maximal (up to 1e-6 of each width): no face of a box containing it can move beyond.
-  bool maximal() const { return witnessed == faces && all_adjacent; }
+  int faces = 0;      ///< faces not on a side of R_i × R_j (nor at infinity)
+  int witnessed = 0;  ///< of those, faces with a witness just beyond them
+  /// Maximal (up to 1e-6 of each width): no face of a box containing it can move beyond that.
+  bool maximal() const { return witnessed == faces; }
 };
 FaceWitnesses face_witnesses(PairSearch& ps, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
 /// The words for a reason text: "maximal: ..." only when proven so, else "the largest found".

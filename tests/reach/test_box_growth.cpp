@@ -78,6 +78,10 @@ TEST_CASE("R^ij box growth: independent of the order of the reference coordinate
       REQUIRE(pa.shape == ProductShape::Product);
       REQUIRE(pa.from_refs);
       REQUIRE(pa.to_refs);
+      // Just beyond the upper faces the pair is still consistent (the closed form): not proven
+      // maximal, and the reason says so.
+      CHECK(pa.reason.find("largest found") != std::string::npos);
+      CHECK(pa.reason.find("maximal:") == std::string::npos);
       // Sound: the exact box test proves it, and it lies inside the closed form.
       CHECK(check_product_box(from, to, tube, *pa.from_refs, *pa.to_refs).consistent);
       lo[swapped] = pa.from_refs->lower();
