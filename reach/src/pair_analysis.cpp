@@ -10,10 +10,12 @@
 
 #include <fmt/format.h>
 
+#include "box_invariance.hpp"
 #include "box_scan.hpp"
 #include "consistency_detail.hpp"
 #include "explain_detail.hpp"
 #include "fast_paths.hpp"
+#include "inner_box.hpp"
 #include "internal.hpp"
 #include "pair_table.hpp"
 #include "rij_search.hpp"
@@ -126,16 +128,23 @@ std::optional<Finding> entered_at_start(const PairSearch& ps, const Box& Ri, con
 }
 
 // Where the tube leaves X_i for the whole R_i (once per tube and `from`, XRows::whole): every
-// box and point below lies in R_i, and their X_i checks start there.
-void find_x_whole(const PairTable& T, const Box& Ri, const Box& Rj) {
+// box and point below lies in R_i, and their X_i checks start there. When the tube's segments
+// cannot show it (a fixed S_i touching the boundary of a closed X_i: every outward-rounded
+// enclosure pokes out), an invariant box in error coordinates may still prove X_i for all time
+// and the whole R_i (box_invariance.hpp): then X_i holds on every segment.
+void find_x_whole(const SetpointMode& from, const PairTable& T, const Box& Ri, const Box& Rj) {
   std::call_once(T.x->whole_once, [&] {
-    RoundUpward up;
-    const RefBox whole = ref_box(Ri, Rj);
-    const detail::BoxUpper bu(whole, T.in.ri_origin);
-    detail::XProgress xp;
-    xp.key(whole);
-    xp.shown_to(T, bu, T.samples == 0 ? 0 : T.samples - 1);
-    T.x->whole = xp.shown;
+    const std::size_t all = T.samples == 0 ? 0 : T.samples - 1;
+    {
+      RoundUpward up;
+      const RefBox whole = ref_box(Ri, Rj);
+      const detail::BoxUpper bu(whole, T.in.ri_origin);
+      detail::XProgress xp;
+      xp.key(whole);
+      xp.shown_to(T, bu, all);
+      T.x->whole = xp.shown;
+    }
+    if (T.x->whole < all && detail::x_kept_by_invariant_box(from, Ri.lower(), Ri.upper())) T.x->whole = all;
   });
 }
 
@@ -294,6 +303,62 @@ void add_largest_product(PairSearch& ps, const std::vector<Eigen::VectorXd>& goo
                           box_str(lo.tail(mj), hi.tail(mj)));
 }
 
+// Faces of a box that may fall short of the hull of the consistent grid pairs, relative to the
+// hull's width, for the box still to stand for R^ij (product_inside).
+constexpr double kHullSliver = 1e-3;
+
+// The hull of the consistent grid pairs failed the box test: a proven box inside R^ij from the
+// hull shrunk about a consistent pair and grown again (inner_box.hpp). A Product when S_j does
+// not move with r_j (then R^ij = P × R_j is a product, whatever P's shape, and the box lies
+// in it), or when each face of the box is within kHullSliver of the hull's width of the hull's
+// face (or beyond it): the consistent set is then the hull up to slivers at its faces, where
+// the entry time grows without bound or an edge state never enters, and the box stands for
+// R^ij as a hull that is proven does.
+// A moving target's hull is taken from a grid of at least kHullGrid points per axis (the
+// pair's grid, or a finer one when the budget made it coarser): a hull of 3 points per axis
+// says little of the consistent set's shape.
+constexpr int kHullGrid = 5;
+
+std::optional<Finding> product_inside(PairSearch& ps, std::vector<Eigen::VectorXd> good, Eigen::VectorXd hlo,
+                                      Eigen::VectorXd hhi, bool fixed, detail::GridSize grid) {
+  if (!fixed && grid.per_axis < kHullGrid) {
+    grid = detail::GridSize{kHullGrid, 1};
+    for (Eigen::Index l = 0; l < ps.dims; ++l) grid.total *= static_cast<std::size_t>(kHullGrid);
+    good = detail::consistent_grid_points(ps, grid);
+    if (good.empty()) return std::nullopt;
+    hlo = hhi = good[0];
+    for (const auto& g : good) {
+      hlo = hlo.cwiseMin(g);
+      hhi = hhi.cwiseMax(g);
+    }
+  }
+  // (a hull that is flat where the capped box is not: the consistent set is thinner than the
+  // grid's step there, and the hull says nothing of its shape)
+  if (!fixed && ((hhi.array() <= hlo.array()) && (ps.ghi.array() > ps.glo.array())).any()) return std::nullopt;
+  Eigen::VectorXd lo, hi;
+  if (!detail::shrunk_hull_box(ps, good, hlo, hhi, fixed, lo, hi)) return std::nullopt;
+  const Eigen::ArrayXd sliver = kHullSliver * (hhi - hlo).array();
+  if (!fixed && !((lo.array() <= hlo.array() + sliver).all() && (hi.array() >= hhi.array() - sliver).all()))
+    return std::nullopt;
+  std::size_t inside = 0;
+  for (const auto& g : good) inside += (g.array() >= lo.array()).all() && (g.array() <= hi.array()).all() ? 1 : 0;
+  detail::BoxScan bs;
+  {
+    RoundUpward up;
+    bs = ps.scan(lo, hi);
+  }
+  Finding f = proven_product(ps, lo, hi, bs);
+  f.reason = fmt::format(
+      "R^ij contains {} x {}, proven consistent (exact box test at t* = {:.4g} s), which holds {} of the {} consistent "
+      "pairs of a {}-point grid: {}; the hull of those pairs is not proven, the box is that hull shrunk about a "
+      "consistent pair until proven, each face then pushed out until it failed",
+      box_str(lo.head(ps.mi), hi.head(ps.mi)), box_str(lo.tail(ps.mj), hi.tail(ps.mj)), f.entry_upper, inside,
+      good.size(), grid.total,
+      fixed ? fmt::format("R^ij is a product, R^ij = P x R_{0}, since S_{0} does not move with r_{0}", ps.to.name)
+            : fmt::format("its faces are within {} of the hull's width of the hull's", kHullSliver));
+  return f;
+}
+
 // Steps 2-5 once the table is built and neither t* = 0 nor the whole product decided: the grid
 // and the seed, then the hull of the consistent pairs grown face by face, else NotProduct.
 Finding search_rij(PairSearch& ps, const PairOptions& options) {
@@ -332,7 +397,15 @@ Finding search_rij(PairSearch& ps, const PairOptions& options) {
         box_str(hlo.head(ps.mi), hhi.head(ps.mi)), box_str(hlo.tail(ps.mj), hhi.tail(ps.mj)), f.entry_upper, grid.total);
     return f;
   }
+  const bool fixed = detail::target_fixed(ps.to);
+  if (fixed) {
+    // R^ij = P × R_j: no NotProduct witness exists, a proven box inside is the answer.
+    if (auto p = product_inside(ps, good, hlo, hhi, true, grid)) return std::move(*p);
+  }
   Finding f = not_product_search(ps, good, grid.total);
+  if (!fixed && f.shape != ProductShape::NotProduct) {
+    if (auto p = product_inside(ps, good, hlo, hhi, false, grid)) return std::move(*p);
+  }
   if (options.largest_product_when_not_product) add_largest_product(ps, good, f);
   return f;
 }
@@ -390,7 +463,7 @@ PairAnalysis analyse_pair(const SetpointMode& from, const SetpointMode& to, cons
   ps.ghi = ps.full_hi.cwiseMin(options.unbounded_cap);
   ps.glo = ps.glo.cwiseMin(ps.ghi);
   if (auto f = entered_at_start(ps, Ri, Rj)) return result(std::move(*f));
-  find_x_whole(T, Ri, Rj);
+  find_x_whole(from, T, Ri, Rj);
   ps.x_progress.floor = T.x->whole;
   if (auto f = whole_product(ps)) return result(std::move(*f));
   return result(search_rij(ps, options));
