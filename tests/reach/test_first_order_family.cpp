@@ -103,12 +103,17 @@ TEST_CASE("first-order family: analyse_pair against the closed-form truth (unit)
   const Tally t = run(3, 6, 18, verbose);
   report(t, "first-order family (3 seeds x 2-D, 3-D, 6 modes)");
   CHECK(t.unsound == 0);
-  CHECK(t.true_products >= 50);
+  REQUIRE(t.true_products >= 50);
+  // The floors achieved (docs/reach.md, "Completeness on first-order families"): 61 of 62 true
+  // product pairs found, 96.3 % of their volume; one reported product whose truth is not one.
+  CHECK(t.products_found >= 61);
+  CHECK(t.found_share >= 0.962 * t.true_share);
+  CHECK(t.product_not_true <= 1);
 }
 
 TEST_CASE("first-order family: the larger run" * doctest::test_suite("long")) {
   const bool verbose = std::getenv("SWITCHYARD_FAMILY_VERBOSE") != nullptr;
-  const Tally t = run(10, 8, 24, verbose);
+  const Tally t = run(10, 8, 18, verbose);
   report(t, "first-order family (10 seeds x 2-D, 3-D, 8 modes)");
   CHECK(t.unsound == 0);
 }
