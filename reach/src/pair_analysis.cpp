@@ -280,12 +280,7 @@ Finding not_product_search(const PairSearch& ps, const std::vector<Eigen::Vector
 // Beyond the paper: a product box inside R^ij, grown from the consistent grid pair closest to
 // the centroid of the consistent pairs, added to f when proven.
 void add_largest_product(PairSearch& ps, const std::vector<Eigen::VectorXd>& good, Finding& f) {
-  Eigen::VectorXd centroid = Eigen::VectorXd::Zero(ps.dims);
-  for (const auto& g : good) centroid += g;
-  centroid /= static_cast<double>(good.size());
-  std::size_t best = 0;
-  for (std::size_t q = 0; q < good.size(); ++q)
-    if ((good[q] - centroid).squaredNorm() < (good[best] - centroid).squaredNorm()) best = q;
+  const std::size_t best = detail::nearest_to_centroid(good);
   Eigen::VectorXd lo = good[best], hi = good[best];
   ps.proven_entry = 0;  // a new start: a point, not the boxes proven before
   detail::grow_box(ps, lo, hi);
@@ -362,7 +357,7 @@ std::optional<Finding> product_inside(PairSearch& ps, std::vector<Eigen::VectorX
 // Steps 2-5 once the table is built and neither t* = 0 nor the whole product decided: the grid
 // and the seed, then the hull of the consistent pairs grown face by face, else NotProduct.
 Finding search_rij(PairSearch& ps, const PairOptions& options) {
-  const detail::GridSize grid = detail::grid_size(ps, options);
+  detail::GridSize grid = detail::grid_size(ps, options);
   // Grid points and the seed all lie in the capped box: skip both when no point of it can be
   // consistent (the Unknown pairs otherwise pay the whole grid for nothing).
   const bool may_enter = !detail::fast_paths().box_prefilter ||
@@ -376,6 +371,12 @@ Finding search_rij(PairSearch& ps, const PairOptions& options) {
       RoundUpward up;
       if (detail::scan_point(ps.T, seed->data(), seed->data() + ps.mi, ps.horizon).entered) good.push_back(*seed);
     }
+  }
+  if (good.empty() && may_enter && ps.mi > 0 && ps.mj > 0 && detail::target_fixed(ps.to)) {
+    // The budget spread over r_j too left few points per r_i axis: a grid over r_i alone.
+    detail::GridSize finer;
+    good = detail::ri_grid_points(ps, options, finer);
+    if (!good.empty()) grid = finer;
   }
   if (good.empty()) return no_consistent_pair(ps, grid.total, seed);
   Eigen::VectorXd hlo = good[0], hhi = good[0];

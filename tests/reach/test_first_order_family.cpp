@@ -116,4 +116,8 @@ TEST_CASE("first-order family: the larger run" * doctest::test_suite("long")) {
   const Tally t = run(10, 8, 18, verbose);
   report(t, "first-order family (10 seeds x 2-D, 3-D, 8 modes)");
   CHECK(t.unsound == 0);
+  // The floors achieved: 288 of 289 true product pairs, 97.0 % of their volume.
+  CHECK(t.products_found >= 288);
+  CHECK(t.found_share >= 0.969 * t.true_share);
+  CHECK(t.product_not_true <= 6);
 }
