@@ -311,12 +311,16 @@ constexpr double kHullSliver = 1e-3;
 // R^ij as a hull that is proven does.
 // A moving target's hull is taken from a grid of at least kHullGrid points per axis (the
 // pair's grid, or a finer one when the budget made it coarser): a hull of 3 points per axis
-// says little of the consistent set's shape.
+// says little of the consistent set's shape. Not when the coarse hull is already flat where
+// the capped box is not (a consistent set thinner than the coarse step there): a heuristic of
+// cost, never of soundness. At six reference coordinates the finer grid is 5^6 points per
+// pair, and on synthetic libraries it ran for every such pair without finding a product.
 constexpr int kHullGrid = 5;
 
 std::optional<Finding> product_inside(PairSearch& ps, std::vector<Eigen::VectorXd> good, Eigen::VectorXd hlo,
                                       Eigen::VectorXd hhi, bool fixed, detail::GridSize grid) {
-  if (!fixed && grid.per_axis < kHullGrid) {
+  const bool coarse_flat = ((hhi.array() <= hlo.array()) && (ps.ghi.array() > ps.glo.array())).any();
+  if (!fixed && grid.per_axis < kHullGrid && !coarse_flat) {
     grid = detail::GridSize{kHullGrid, 1};
     for (Eigen::Index l = 0; l < ps.dims; ++l) grid.total *= static_cast<std::size_t>(kHullGrid);
     good = detail::consistent_grid_points(ps, grid);
@@ -346,7 +350,7 @@ std::optional<Finding> product_inside(PairSearch& ps, std::vector<Eigen::VectorX
   f.reason = fmt::format(
       "R^ij contains {} x {}, proven consistent (exact box test at t* = {:.4g} s), which holds {} of the {} consistent "
       "pairs of a {}-point grid: {}; the hull of those pairs is not proven, the box is that hull shrunk about a "
-      "consistent pair until proven, each face then pushed out until it failed",
+      "consistent pair until proven, then grown (its faces the largest found)",
       box_str(lo.head(ps.mi), hi.head(ps.mi)), box_str(lo.tail(ps.mj), hi.tail(ps.mj)), f.entry_upper, inside,
       good.size(), grid.total,
       fixed ? fmt::format("R^ij is a product, R^ij = P x R_{0}, since S_{0} does not move with r_{0}", ps.to.name)
