@@ -54,7 +54,7 @@ Command add_synth_command(CLI::App& app) {
       ->check(CLI::IsMember({"disc", "square"}))
       ->capture_default_str();
   cmd->add_option("--disturbance", a->family.disturbance, "half-width of the disturbance box on each tracked coordinate")
-      ->check(CLI::Range(0.0, 1.0e6))
+      ->check(kFinite & CLI::Range(0.0, 1.0e6))
       ->capture_default_str();
   return {cmd, [a] { return run_synth(*a); }};
 }

@@ -95,7 +95,7 @@ def test_flags():
         "plan": ["--from-ref", "--to-ref", "--step", "--pair-horizon"],
         "simulate": ["--from-ref", "--x0", "--samples", "--seed"],
         "sweep": ["--grid", "--extent", "--step"],
-        "synth": ["--modes", "--seed"],
+        "synth": ["--modes", "--seed", "--channels", "--disturbance"],
     }
     base = {
         "graph": [lib],
@@ -116,7 +116,7 @@ def test_flags():
             run(args, timeout=120)
     # Every NaN and infinity where a finite number is expected is a usage error.
     for cmd, flag in [("plan", "--from-ref"), ("simulate", "--x0"), ("graph", "--step"), ("graph", "--horizon"),
-                      ("sweep", "--extent")]:
+                      ("sweep", "--extent"), ("synth", "--disturbance")]:
         for v in ["nan", "inf", "-inf"]:
             value = f"{v},0" if flag == "--x0" else v
             run([cmd] + base[cmd] + [f"{flag}={value}"], expect=2)
